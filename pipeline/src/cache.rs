@@ -1,0 +1,367 @@
+//! The run cache `data/runs/<run-key>/`: one directory per (physics,
+//! numerics, seed, engine version), holding `manifest.toml` and one
+//! `traj-NNNNN.parquet` per finished trajectory.
+//!
+//! The key hashes exactly what changes a trajectory's numbers: the resolved
+//! [`sim::RunSpec`] (engine, N, density, alpha, shear rate, initial
+//! temperature, transient, window, sampling, rate factor), the base seed, the
+//! seed-derivation scheme and [`sim::ENGINE_VERSION`]. It does not hash the
+//! run's name, the profile name, the figure or its style, the number of
+//! trajectories (trajectory i is the same whatever their number, so raising
+//! `trajectories` reuses the first ones) or `max_lag_s` (used by `reduce`
+//! only).
+
+use crate::atomic::{TMP_MARKER, write_bytes_atomic};
+use serde::{Deserialize, Serialize};
+use sim::{Engine, RunSpec, SampleEvery};
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Version of the seed derivation in [`trajectory_seed`]; part of the key.
+pub const SEED_SCHEME: u32 = 1;
+
+#[derive(Debug, Error)]
+pub enum CacheError {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{path}: unreadable manifest: {message}")]
+    Manifest { path: PathBuf, message: String },
+    #[error(
+        "{path}: manifest describes a different run (hash collision or edited manifest); \
+         move the directory away"
+    )]
+    Mismatch { path: PathBuf },
+    #[error("invalid shard {0:?}: expected K/M with 1 <= K <= M, e.g. 3/8")]
+    Shard(String),
+}
+
+/// Content hash of a run, the name of its cache directory.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct RunKey(pub String);
+
+impl std::fmt::Display for RunKey {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// Feeds every result-relevant field, tagged, into a hasher; floats by
+/// their bits so that formatting can never change a key.
+fn hash_spec(h: &mut blake3::Hasher, spec: &RunSpec, base_seed: u64, engine_version: u32) {
+    fn tag(h: &mut blake3::Hasher, name: &str) {
+        h.update(name.as_bytes());
+        h.update(&[0]);
+    }
+    fn f(h: &mut blake3::Hasher, name: &str, x: f64) {
+        tag(h, name);
+        h.update(&x.to_bits().to_le_bytes());
+    }
+    fn u(h: &mut blake3::Hasher, name: &str, x: u64) {
+        tag(h, name);
+        h.update(&x.to_le_bytes());
+    }
+    tag(h, "usf-repro run key v1");
+    u(h, "engine_version", engine_version as u64);
+    u(h, "seed_scheme", SEED_SCHEME as u64);
+    u(h, "base_seed", base_seed);
+    u(h, "engine", match spec.engine {
+        Engine::Edmd => 1,
+        Engine::Dsmc => 2,
+    });
+    let s = &spec.system;
+    u(h, "n_particles", s.n_particles as u64);
+    f(h, "density", s.density);
+    f(h, "alpha", s.alpha);
+    f(h, "shear_rate", s.shear_rate);
+    f(h, "initial_temperature", s.initial_temperature);
+    f(h, "transient_collisions_per_particle", spec.transient_collisions_per_particle);
+    f(h, "measure_collisions_per_particle", spec.measure_collisions_per_particle);
+    match spec.sample_every {
+        SampleEvery::CollisionsPerParticle(x) => f(h, "sample_every_collisions_per_particle", x),
+        SampleEvery::Time(x) => f(h, "sample_every_time", x),
+    }
+    f(h, "collision_rate_factor", spec.collision_rate_factor);
+}
+
+/// The run key: a readable prefix (itself a function of the hashed fields)
+/// and 16 hex digits of the blake3 hash.
+pub fn run_key(spec: &RunSpec, base_seed: u64, engine_version: u32) -> RunKey {
+    let mut h = blake3::Hasher::new();
+    hash_spec(&mut h, spec, base_seed, engine_version);
+    let hex = h.finalize().to_hex();
+    let engine = match spec.engine {
+        Engine::Edmd => "edmd",
+        Engine::Dsmc => "dsmc",
+    };
+    RunKey(format!("{engine}-n{}-alpha{:.4}-{}", spec.system.n_particles, spec.system.alpha, &hex[..16]))
+}
+
+/// Seed of trajectory `index` of a run: a hash of (base seed, alpha,
+/// index), so it does not depend on thread count, shard, or on which other
+/// alphas or trajectories are run.
+pub fn trajectory_seed(base_seed: u64, alpha: f64, index: u64) -> u64 {
+    let mut h = blake3::Hasher::new();
+    h.update(b"usf-repro trajectory seed v1\0");
+    h.update(&base_seed.to_le_bytes());
+    h.update(&alpha.to_bits().to_le_bytes());
+    h.update(&index.to_le_bytes());
+    let b = h.finalize();
+    u64::from_le_bytes(b.as_bytes()[..8].try_into().expect("32-byte hash"))
+}
+
+/// A deterministic subset of trajectories: shard K of M holds the indices
+/// i with i mod M = K - 1. Shards are disjoint and cover every index,
+/// whichever runs or figures each shard's command names.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// 1-based.
+    pub k: u64,
+    pub m: u64,
+}
+
+impl Shard {
+    pub const ALL: Shard = Shard { k: 1, m: 1 };
+
+    pub fn contains(self, index: u64) -> bool {
+        index % self.m == self.k - 1
+    }
+}
+
+impl std::str::FromStr for Shard {
+    type Err = CacheError;
+    fn from_str(s: &str) -> Result<Self, CacheError> {
+        let bad = || CacheError::Shard(s.to_string());
+        let (k, m) = s.split_once('/').ok_or_else(bad)?;
+        let k: u64 = k.trim().parse().map_err(|_| bad())?;
+        let m: u64 = m.trim().parse().map_err(|_| bad())?;
+        if k == 0 || m == 0 || k > m {
+            return Err(bad());
+        }
+        Ok(Shard { k, m })
+    }
+}
+
+/// What `manifest.toml` records: the key's ingredients plus information
+/// for humans (which config runs asked for it), which is not hashed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    pub key: RunKey,
+    pub engine_version: u32,
+    pub seed_scheme: u32,
+    pub base_seed: u64,
+    pub spec: RunSpec,
+    /// Informational, not hashed.
+    pub info: ManifestInfo,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ManifestInfo {
+    /// Run name in runs.toml that first created the directory.
+    pub run: String,
+    pub profile: String,
+    /// Transient length in units of s and in units of 1/lambda_2.
+    pub transient_s: f64,
+    pub transient_relaxation_times: f64,
+    /// Theory's 1/lambda_2 (exact route), units of s.
+    pub relaxation_time_s: f64,
+    /// Sampling interval in s (at the predicted steady temperature).
+    pub sample_every_s: f64,
+    pub created_by: String,
+}
+
+impl Manifest {
+    /// Does this manifest describe the same trajectories as `other`?
+    pub fn same_run(&self, other: &Manifest) -> bool {
+        self.key == other.key
+            && self.engine_version == other.engine_version
+            && self.seed_scheme == other.seed_scheme
+            && self.base_seed == other.base_seed
+            && self.spec == other.spec
+    }
+}
+
+pub const MANIFEST: &str = "manifest.toml";
+
+pub fn run_dir(data: &Path, key: &RunKey) -> PathBuf {
+    data.join("runs").join(&key.0)
+}
+
+pub fn trajectory_path(dir: &Path, index: u64) -> PathBuf {
+    dir.join(format!("traj-{index:05}.parquet"))
+}
+
+/// Marker written when a trajectory failed in the engine (e.g. inelastic
+/// collapse): the failure is deterministic, so it is not retried.
+pub fn failure_path(dir: &Path, index: u64) -> PathBuf {
+    dir.join(format!("traj-{index:05}.failed.toml"))
+}
+
+/// Creates `dir` with its manifest, or checks that an existing manifest
+/// describes the same run.
+pub fn ensure_manifest(dir: &Path, manifest: &Manifest) -> Result<(), CacheError> {
+    let path = dir.join(MANIFEST);
+    if path.exists() {
+        let old = read_manifest(dir)?;
+        if !old.same_run(manifest) {
+            return Err(CacheError::Mismatch { path });
+        }
+        return Ok(());
+    }
+    let text = toml::to_string(manifest).map_err(|e| CacheError::Manifest { path: path.clone(), message: e.to_string() })?;
+    write_bytes_atomic(&path, text.as_bytes()).map_err(|source| CacheError::Io { path, source })
+}
+
+pub fn read_manifest(dir: &Path) -> Result<Manifest, CacheError> {
+    let path = dir.join(MANIFEST);
+    let text = std::fs::read_to_string(&path).map_err(|source| CacheError::Io { path: path.clone(), source })?;
+    toml::from_str(&text).map_err(|e| CacheError::Manifest { path, message: e.to_string() })
+}
+
+/// State of trajectory `index` in `dir`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrajectoryState {
+    Done,
+    Failed,
+    Pending,
+}
+
+pub fn trajectory_state(dir: &Path, index: u64) -> TrajectoryState {
+    if trajectory_path(dir, index).is_file() {
+        TrajectoryState::Done
+    } else if failure_path(dir, index).is_file() {
+        TrajectoryState::Failed
+    } else {
+        TrajectoryState::Pending
+    }
+}
+
+/// Removes temporary files left by an interrupted run.
+pub fn remove_stale_temps(dir: &Path) -> std::io::Result<usize> {
+    let mut n = 0;
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries.flatten() {
+            if e.file_name().to_str().is_some_and(|s| s.contains(TMP_MARKER)) {
+                std::fs::remove_file(e.path())?;
+                n += 1;
+            }
+        }
+    }
+    Ok(n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sim::SystemParams;
+
+    fn spec(alpha: f64) -> RunSpec {
+        RunSpec {
+            engine: Engine::Edmd,
+            system: SystemParams { n_particles: 500, density: 0.02, alpha, shear_rate: 6.32e-3, initial_temperature: 0.02 },
+            transient_collisions_per_particle: 50.0,
+            measure_collisions_per_particle: 60.0,
+            sample_every: SampleEvery::Time(10.0),
+            collision_rate_factor: 1.0,
+        }
+    }
+
+    #[test]
+    fn key_changes_with_physics_seed_and_engine_version_only() {
+        let k = run_key(&spec(0.8), 7, 1);
+        assert_eq!(k, run_key(&spec(0.8), 7, 1), "deterministic");
+        assert_ne!(k, run_key(&spec(0.9), 7, 1), "alpha");
+        assert_ne!(k, run_key(&spec(0.8), 8, 1), "base seed");
+        assert_ne!(k, run_key(&spec(0.8), 7, 2), "engine version");
+        let mut s = spec(0.8);
+        s.sample_every = SampleEvery::Time(5.0);
+        assert_ne!(k, run_key(&s, 7, 1), "sampling");
+        let mut s = spec(0.8);
+        s.sample_every = SampleEvery::CollisionsPerParticle(10.0);
+        assert_ne!(k, run_key(&s, 7, 1), "sampling kind with the same number");
+        let mut s = spec(0.8);
+        s.system.n_particles = 501;
+        assert_ne!(k, run_key(&s, 7, 1), "N");
+        // The smallest change of a float changes the key.
+        let mut s = spec(0.8);
+        s.system.shear_rate = f64::from_bits(s.system.shear_rate.to_bits() + 1);
+        assert_ne!(k, run_key(&s, 7, 1), "shear rate ulp");
+    }
+
+    #[test]
+    fn key_has_readable_prefix_and_16_hex_digits() {
+        let k = run_key(&spec(0.8), 7, 1);
+        assert!(k.0.starts_with("edmd-n500-alpha0.8000-"), "{k}");
+        assert_eq!(k.0.len(), "edmd-n500-alpha0.8000-".len() + 16);
+        assert!(k.0[22..].bytes().all(|b| b.is_ascii_hexdigit()));
+    }
+
+    #[test]
+    fn seeds_depend_on_base_alpha_and_index() {
+        let s = trajectory_seed(1, 0.8, 0);
+        assert_eq!(s, trajectory_seed(1, 0.8, 0));
+        assert_ne!(s, trajectory_seed(2, 0.8, 0));
+        assert_ne!(s, trajectory_seed(1, 0.9, 0));
+        assert_ne!(s, trajectory_seed(1, 0.8, 1));
+        let mut all: Vec<u64> = (0..1000).map(|i| trajectory_seed(1, 0.8, i)).collect();
+        all.sort_unstable();
+        all.dedup();
+        assert_eq!(all.len(), 1000);
+    }
+
+    #[test]
+    fn shards_partition_the_indices() {
+        for m in 1..=7u64 {
+            let shards: Vec<Shard> = (1..=m).map(|k| format!("{k}/{m}").parse().unwrap()).collect();
+            for i in 0..100u64 {
+                let owners = shards.iter().filter(|s| s.contains(i)).count();
+                assert_eq!(owners, 1, "index {i} with M = {m}");
+            }
+            // Balanced to within one.
+            let sizes: Vec<usize> = shards.iter().map(|s| (0..100u64).filter(|&i| s.contains(i)).count()).collect();
+            assert!(sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1);
+        }
+        for bad in ["0/3", "4/3", "3", "a/b", "1/0", ""] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn manifest_round_trip_and_mismatch() {
+        let d = std::env::temp_dir().join(format!("usf-manifest-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        let sp = spec(0.8);
+        let m = Manifest {
+            key: run_key(&sp, 7, 1),
+            engine_version: 1,
+            seed_scheme: SEED_SCHEME,
+            base_seed: 7,
+            spec: sp.clone(),
+            info: ManifestInfo {
+                run: "scan".into(),
+                profile: "quick".into(),
+                transient_s: 10.0,
+                transient_relaxation_times: 5.0,
+                relaxation_time_s: 2.0,
+                sample_every_s: 0.5,
+                created_by: "test".into(),
+            },
+        };
+        ensure_manifest(&d, &m).unwrap();
+        assert_eq!(read_manifest(&d).unwrap(), m);
+        // Different info (another run name / profile) is the same run.
+        let mut m2 = m.clone();
+        m2.info.run = "other".into();
+        m2.info.profile = "paper".into();
+        ensure_manifest(&d, &m2).unwrap();
+        let mut m3 = m.clone();
+        m3.base_seed = 8;
+        assert!(matches!(ensure_manifest(&d, &m3), Err(CacheError::Mismatch { .. })));
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+}

@@ -1,0 +1,274 @@
+//! The `simulate` stage: resolve each (run, alpha) into a [`sim::RunSpec`],
+//! find what the cache already holds, and run the missing trajectories in
+//! parallel (rayon), each written atomically as soon as it is done.
+//!
+//! Start and transient: trajectories start from a Maxwellian at the steady
+//! temperature predicted for the engine, so the transient only has to
+//! relax the residual mismatch. In the Boltzmann USF the steady state fixes
+//! the reduced shear rate a_s = a / (v_s n sigma) as a function of alpha
+//! alone (theory, `steady`); with a collision rate enhanced by a factor chi
+//! (Enskog for MD, `collision_rate_factor` for DSMC) the same balance holds
+//! for a / (chi v_s n sigma), hence T_s(chi) = T_s(1) / chi^2. For MD this
+//! neglects the O(phi) collisional transfer, which the transient absorbs.
+//! The discarded transient is `transient_relaxation_times / lambda_2` in
+//! units of s, lambda_2 being the slowest (temperature) mode of the theory
+//! (exact route); converted to collisions per particle at sqrt(2 pi)
+//! collisions per particle per unit s, which holds for every chi because
+//! both the relaxation and the collisions speed up by chi. Whether it was
+//! enough is measured by `reduce` (first versus second half of the window).
+
+use crate::cache::{
+    self, CacheError, Manifest, ManifestInfo, RunKey, Shard, TrajectoryState, run_dir, run_key,
+    trajectory_path, trajectory_seed,
+};
+use crate::config::RunDef;
+use crate::trajectory_io::{TrajectoryId, write_trajectory};
+use crate::units::{BOLTZMANN_COLLISIONS_PER_S, enskog_chi_disks, packing_fraction, time_from_s};
+use rayon::prelude::*;
+use sim::{Engine, RunSpec, SampleEvery, SystemParams};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+use thiserror::Error;
+use theory::{Conditions, Quantity, Route};
+
+#[derive(Debug, Error)]
+pub enum SimulateError {
+    #[error("run `{run}`, alpha = {alpha}: theory: {source}")]
+    Theory {
+        run: String,
+        alpha: f64,
+        #[source]
+        source: theory::TheoryError,
+    },
+    #[error("run `{run}`, alpha = {alpha}: theory gives no {what}")]
+    NoTheory { run: String, alpha: f64, what: &'static str },
+    #[error("run `{run}`, alpha = {alpha}: {source}")]
+    Spec {
+        run: String,
+        alpha: f64,
+        #[source]
+        source: sim::SimError,
+    },
+    #[error(transparent)]
+    Cache(#[from] CacheError),
+}
+
+/// One (run, alpha): the engine's spec, its cache key and directory.
+#[derive(Debug, Clone)]
+pub struct Job {
+    pub run: String,
+    pub alpha: f64,
+    pub spec: RunSpec,
+    pub base_seed: u64,
+    pub key: RunKey,
+    pub dir: PathBuf,
+    pub trajectories: u64,
+    pub manifest: Manifest,
+}
+
+/// The collision-rate enhancement over the Boltzmann equation.
+pub fn rate_enhancement(run: &RunDef) -> f64 {
+    match run.engine {
+        Engine::Edmd => enskog_chi_disks(packing_fraction(run.density)),
+        Engine::Dsmc => run.collision_rate_factor,
+    }
+}
+
+/// Resolves `run` at `alpha` into the spec handed to the engine.
+pub fn job_for(run: &RunDef, alpha: f64, data: &Path) -> Result<Job, SimulateError> {
+    let cond = Conditions { density: run.density, shear_rate: run.shear_rate };
+    let terr = |source| SimulateError::Theory { run: run.name.clone(), alpha, source };
+    let t_boltzmann = theory::steady_temperature(alpha, &cond).map_err(terr)?;
+    let chi = rate_enhancement(run);
+    let t_start = t_boltzmann / (chi * chi);
+    let lambda2 = theory::evaluate(Route::Exact, alpha, Quantity::Lambda2, None, &cond)
+        .map_err(terr)?
+        .ok_or_else(|| SimulateError::NoTheory { run: run.name.clone(), alpha, what: "lambda2" })?;
+    let relaxation_s = 1.0 / lambda2;
+    let transient_s = run.transient_relaxation_times * relaxation_s;
+    let spec = RunSpec {
+        engine: run.engine,
+        system: SystemParams {
+            n_particles: run.n_particles,
+            density: run.density,
+            alpha,
+            shear_rate: run.shear_rate,
+            initial_temperature: t_start,
+        },
+        transient_collisions_per_particle: transient_s * BOLTZMANN_COLLISIONS_PER_S,
+        measure_collisions_per_particle: run.measure_collisions_per_particle,
+        // s = t v_s n sigma, with the measured clock chi faster than the
+        // Boltzmann one per unit t at the same T: the interval is set at the
+        // predicted T_s so that the samples are sample_every_s apart in s.
+        sample_every: SampleEvery::Time(time_from_s(run.sample_every_s, t_start, run.density)),
+        collision_rate_factor: match run.engine {
+            Engine::Edmd => 1.0,
+            Engine::Dsmc => run.collision_rate_factor,
+        },
+    };
+    spec.validate().map_err(|source| SimulateError::Spec { run: run.name.clone(), alpha, source })?;
+    let key = run_key(&spec, run.base_seed, sim::ENGINE_VERSION);
+    let manifest = Manifest {
+        key: key.clone(),
+        engine_version: sim::ENGINE_VERSION,
+        seed_scheme: cache::SEED_SCHEME,
+        base_seed: run.base_seed,
+        spec: spec.clone(),
+        info: ManifestInfo {
+            run: run.name.clone(),
+            profile: run.profile.name().to_string(),
+            transient_s,
+            transient_relaxation_times: run.transient_relaxation_times,
+            relaxation_time_s: relaxation_s,
+            sample_every_s: run.sample_every_s,
+            created_by: format!("usf-repro pipeline {}", env!("CARGO_PKG_VERSION")),
+        },
+    };
+    Ok(Job {
+        run: run.name.clone(),
+        alpha,
+        spec,
+        base_seed: run.base_seed,
+        dir: run_dir(data, &key),
+        key,
+        trajectories: run.trajectories as u64,
+        manifest,
+    })
+}
+
+/// Every job of `runs`, in run then alpha order.
+pub fn plan(runs: &[RunDef], data: &Path) -> Result<Vec<Job>, SimulateError> {
+    let mut jobs = Vec::new();
+    for r in runs {
+        for &a in &r.alpha {
+            jobs.push(job_for(r, a, data)?);
+        }
+    }
+    Ok(jobs)
+}
+
+/// One trajectory to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Task {
+    pub job: usize,
+    pub index: u64,
+    pub seed: u64,
+}
+
+/// Counts of what the cache holds for the planned jobs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct CacheSummary {
+    pub done: u64,
+    pub failed: u64,
+    pub pending: u64,
+    /// Trajectories owned by other shards.
+    pub other_shards: u64,
+}
+
+/// The trajectories of `jobs` in `shard` not yet in the cache.
+pub fn pending_tasks(jobs: &[Job], shard: Shard) -> (Vec<Task>, CacheSummary) {
+    let mut tasks = Vec::new();
+    let mut sum = CacheSummary::default();
+    for (j, job) in jobs.iter().enumerate() {
+        for index in 0..job.trajectories {
+            if !shard.contains(index) {
+                sum.other_shards += 1;
+                continue;
+            }
+            match cache::trajectory_state(&job.dir, index) {
+                TrajectoryState::Done => sum.done += 1,
+                TrajectoryState::Failed => sum.failed += 1,
+                TrajectoryState::Pending => {
+                    sum.pending += 1;
+                    tasks.push(Task { job: j, index, seed: trajectory_seed(job.base_seed, job.alpha, index) });
+                }
+            }
+        }
+    }
+    (tasks, sum)
+}
+
+/// What happened to each task.
+#[derive(Debug, Default)]
+pub struct Outcome {
+    pub written: u64,
+    pub collisions: u64,
+    /// (job, index, message) of trajectories the engine rejected.
+    pub failures: Vec<(usize, u64, String)>,
+}
+
+/// Progress hooks (the binary hangs a progress bar on them).
+pub trait Progress: Sync {
+    /// `delta` more collisions were simulated somewhere.
+    fn collisions(&self, delta: u64);
+    /// A trajectory finished (or failed).
+    fn trajectory_done(&self);
+}
+
+/// A no-op [`Progress`].
+pub struct Silent;
+impl Progress for Silent {
+    fn collisions(&self, _: u64) {}
+    fn trajectory_done(&self) {}
+}
+
+/// Runs `tasks` in parallel. Each trajectory's file is written atomically
+/// when it finishes, so an interruption loses only the trajectories in
+/// flight. Engine errors (e.g. inelastic collapse) are recorded in a
+/// `.failed.toml` marker and returned; they do not stop the other tasks.
+/// I/O errors do.
+pub fn execute(jobs: &[Job], tasks: &[Task], progress: &dyn Progress) -> Result<Outcome, anyhow_free::Error> {
+    for (j, job) in jobs.iter().enumerate() {
+        if tasks.iter().any(|t| t.job == j) {
+            cache::ensure_manifest(&job.dir, &job.manifest)?;
+            cache::remove_stale_temps(&job.dir)
+                .map_err(|source| CacheError::Io { path: job.dir.clone(), source })?;
+        }
+    }
+    let failures = Mutex::new(Vec::new());
+    let written = AtomicU64::new(0);
+    let collisions = AtomicU64::new(0);
+    tasks.par_iter().try_for_each(|t| -> Result<(), anyhow_free::Error> {
+        let job = &jobs[t.job];
+        let last = AtomicU64::new(0);
+        let cb = |done: u64| {
+            let prev = last.swap(done, Ordering::Relaxed);
+            progress.collisions(done.saturating_sub(prev));
+        };
+        match sim::run_trajectory(&job.spec, t.seed, &cb) {
+            Ok(tr) => {
+                let total = tr.stats.collisions;
+                progress.collisions(total.saturating_sub(last.load(Ordering::Relaxed)));
+                collisions.fetch_add(total, Ordering::Relaxed);
+                write_trajectory(&trajectory_path(&job.dir, t.index), &tr, TrajectoryId { index: t.index, seed: t.seed })?;
+                written.fetch_add(1, Ordering::Relaxed);
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                let text = format!("seed = {}\nerror = {:?}\n", t.seed, msg);
+                let p = cache::failure_path(&job.dir, t.index);
+                crate::atomic::write_bytes_atomic(&p, text.as_bytes())
+                    .map_err(|source| CacheError::Io { path: p, source })?;
+                failures.lock().expect("no panics while holding the lock").push((t.job, t.index, msg));
+            }
+        }
+        progress.trajectory_done();
+        Ok(())
+    })?;
+    let mut failures = failures.into_inner().expect("no panics while holding the lock");
+    failures.sort_by_key(|f| (f.0, f.1));
+    Ok(Outcome { written: written.into_inner(), collisions: collisions.into_inner(), failures })
+}
+
+/// Errors of [`execute`] (kept free of anyhow: this is a library).
+pub mod anyhow_free {
+    use thiserror::Error;
+    #[derive(Debug, Error)]
+    pub enum Error {
+        #[error(transparent)]
+        Cache(#[from] crate::cache::CacheError),
+        #[error(transparent)]
+        Table(#[from] crate::table::TableError),
+    }
+}

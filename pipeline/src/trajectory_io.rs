@@ -1,0 +1,160 @@
+//! One trajectory's time series as a parquet file: columns `time`,
+//! `collisions`, the 11 moment sums ([`sim::MomentSums::NAMES`]), the 3
+//! virial components and the 3 homogeneity modes; the trajectory's totals
+//! ([`sim::TrajectoryStats`]), its index and seed as file metadata.
+
+use crate::atomic::write_bytes_atomic;
+use crate::table::{TableError, parquet_bytes};
+use polars::prelude::*;
+use sim::{Homogeneity, MomentSums, Sample, Trajectory, TrajectoryStats};
+use std::path::Path;
+
+pub const VIRIAL_COLUMNS: [&str; 3] = ["virial_xx", "virial_xy", "virial_yy"];
+pub const HOMOGENEITY_COLUMNS: [&str; 3] = ["density_mode_x", "density_mode_y", "velocity_profile_mode"];
+
+const META_STATS: &str = "usf.stats";
+const META_INDEX: &str = "usf.trajectory_index";
+const META_SEED: &str = "usf.seed";
+
+/// Identity of a stored trajectory, kept in the file's metadata.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TrajectoryId {
+    pub index: u64,
+    pub seed: u64,
+}
+
+pub fn trajectory_frame(tr: &Trajectory) -> PolarsResult<DataFrame> {
+    let s = &tr.samples;
+    let mut cols = vec![
+        Column::new("time".into(), s.iter().map(|x| x.time).collect::<Vec<_>>()),
+        Column::new("collisions".into(), s.iter().map(|x| x.collisions).collect::<Vec<_>>()),
+    ];
+    for (k, name) in MomentSums::NAMES.iter().enumerate() {
+        cols.push(Column::new((*name).into(), s.iter().map(|x| x.moments.to_array()[k]).collect::<Vec<_>>()));
+    }
+    for (k, name) in VIRIAL_COLUMNS.iter().enumerate() {
+        cols.push(Column::new((*name).into(), s.iter().map(|x| x.virial[k]).collect::<Vec<_>>()));
+    }
+    let h: [fn(&Homogeneity) -> f64; 3] =
+        [|h| h.density_mode_x, |h| h.density_mode_y, |h| h.velocity_profile_mode];
+    for (name, get) in HOMOGENEITY_COLUMNS.iter().zip(h) {
+        cols.push(Column::new((*name).into(), s.iter().map(|x| get(&x.homogeneity)).collect::<Vec<_>>()));
+    }
+    DataFrame::new(s.len(), cols)
+}
+
+/// Writes the trajectory atomically to `path`.
+pub fn write_trajectory(path: &Path, tr: &Trajectory, id: TrajectoryId) -> Result<(), TableError> {
+    let perr = |source| TableError::Polars { path: path.to_path_buf(), source };
+    let mut df = trajectory_frame(tr).map_err(perr)?;
+    let stats = toml::to_string(&tr.stats).map_err(|e| TableError::Schema {
+        path: path.to_path_buf(),
+        column: META_STATS.into(),
+        message: e.to_string(),
+    })?;
+    let meta = vec![
+        (META_STATS.to_string(), stats),
+        (META_INDEX.to_string(), id.index.to_string()),
+        (META_SEED.to_string(), id.seed.to_string()),
+    ];
+    let bytes = parquet_bytes(&mut df, &meta).map_err(perr)?;
+    write_bytes_atomic(path, &bytes).map_err(|source| TableError::Io { path: path.to_path_buf(), source })
+}
+
+/// Reads a trajectory written by [`write_trajectory`].
+pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajectoryId), TableError> {
+    let perr = |source| TableError::Polars { path: path.to_path_buf(), source };
+    let schema_err = |column: &str, message: String| TableError::Schema {
+        path: path.to_path_buf(),
+        column: column.to_string(),
+        message,
+    };
+    let f = std::fs::File::open(path).map_err(|source| TableError::Io { path: path.to_path_buf(), source })?;
+    let mut reader = ParquetReader::new(f);
+    let kv: Vec<(String, String)> = reader
+        .get_metadata()
+        .map_err(perr)?
+        .key_value_metadata()
+        .clone()
+        .unwrap_or_default()
+        .into_iter()
+        .filter_map(|kv| kv.value.map(|v| (kv.key, v)))
+        .collect();
+    let get = |k: &str| kv.iter().find(|(key, _)| key == k).map(|(_, v)| v.clone());
+    let stats: TrajectoryStats = toml::from_str(&get(META_STATS).ok_or_else(|| schema_err(META_STATS, "missing".into()))?)
+        .map_err(|e| schema_err(META_STATS, e.to_string()))?;
+    let parse_u64 = |k: &str| -> Result<u64, TableError> {
+        get(k).ok_or_else(|| schema_err(k, "missing".into()))?.parse().map_err(|e: std::num::ParseIntError| schema_err(k, e.to_string()))
+    };
+    let id = TrajectoryId { index: parse_u64(META_INDEX)?, seed: parse_u64(META_SEED)? };
+    let df = reader.finish().map_err(perr)?;
+
+    let f64_col = |name: &str| -> Result<Vec<f64>, TableError> {
+        let c = df.column(name).map_err(perr)?;
+        let ca = c.f64().map_err(perr)?;
+        if ca.null_count() > 0 {
+            return Err(schema_err(name, "contains nulls".into()));
+        }
+        Ok(ca.into_no_null_iter().collect())
+    };
+    let time = f64_col("time")?;
+    let collisions: Vec<u64> = {
+        let c = df.column("collisions").map_err(perr)?;
+        c.u64().map_err(perr)?.into_no_null_iter().collect()
+    };
+    let moments: Vec<Vec<f64>> = MomentSums::NAMES.iter().map(|n| f64_col(n)).collect::<Result<_, _>>()?;
+    let virial: Vec<Vec<f64>> = VIRIAL_COLUMNS.iter().map(|n| f64_col(n)).collect::<Result<_, _>>()?;
+    let homog: Vec<Vec<f64>> = HOMOGENEITY_COLUMNS.iter().map(|n| f64_col(n)).collect::<Result<_, _>>()?;
+    let n = time.len();
+    if collisions.len() != n {
+        return Err(schema_err("collisions", "length differs from time".into()));
+    }
+    let samples = (0..n)
+        .map(|i| Sample {
+            time: time[i],
+            collisions: collisions[i],
+            moments: MomentSums::from_array(std::array::from_fn(|k| moments[k][i])),
+            virial: [virial[0][i], virial[1][i], virial[2][i]],
+            homogeneity: Homogeneity {
+                density_mode_x: homog[0][i],
+                density_mode_y: homog[1][i],
+                velocity_profile_mode: homog[2][i],
+            },
+        })
+        .collect();
+    Ok((Trajectory { samples, stats }, id))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fake(n: usize) -> Trajectory {
+        let samples = (0..n)
+            .map(|i| Sample {
+                time: i as f64 * 0.5,
+                collisions: 10 * i as u64,
+                moments: MomentSums::from_velocities([(0.1 * i as f64, -0.3), (1.0 / 3.0, 0.7)]),
+                virial: [1.0, -0.25 * i as f64, 2.0],
+                homogeneity: Homogeneity { density_mode_x: 0.01, density_mode_y: 0.02, velocity_profile_mode: 0.03 },
+            })
+            .collect();
+        Trajectory {
+            samples,
+            stats: TrajectoryStats { collisions: 12345, events: 23456, max_overlap: 1e-12, total_time: 99.5, transient_time: 49.5 },
+        }
+    }
+
+    #[test]
+    fn round_trip_is_exact() {
+        let d = std::env::temp_dir().join(format!("usf-traj-{}", std::process::id()));
+        let p = d.join("traj-00007.parquet");
+        let tr = fake(17);
+        let id = TrajectoryId { index: 7, seed: u64::MAX - 3 };
+        write_trajectory(&p, &tr, id).unwrap();
+        let (back, back_id) = read_trajectory(&p).unwrap();
+        assert_eq!(back, tr);
+        assert_eq!(back_id, id);
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+}

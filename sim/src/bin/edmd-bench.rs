@@ -1,0 +1,121 @@
+//! Throughput of the EDMD engine on the paper's system (Section VI: N = 2000,
+//! n = 0.02, a = 6.32e-3), on one thread, started near the steady
+//! temperature and timed after a warm-up.
+//!
+//! `edmd-bench [--alpha 0.9] [--n 2000] [--collisions-per-particle 200]
+//!  [--density 0.02] [--shear-rate 6.32e-3] [--cell-width 5] [--queue calendar|tree]
+//!  [--warmup 50] [--seed 1] [--scan]`
+//! The last line is one JSON object (with `--scan`, one JSON line per N).
+
+use sim::SystemParams;
+use sim::edmd::queue::{CalendarQueue, EventQueue, TournamentTree};
+use sim::edmd::{Config, System};
+use std::time::Instant;
+
+struct Args {
+    alpha: f64,
+    n: usize,
+    cpp: f64,
+    density: f64,
+    shear: f64,
+    cell: f64,
+    queue: String,
+    warmup: f64,
+    seed: u64,
+    scan: bool,
+}
+
+fn parse() -> Result<Args, String> {
+    let mut a = Args {
+        alpha: 0.9, n: 2000, cpp: 200.0, density: 0.02, shear: 6.32e-3, cell: Config::default().cell_width,
+        queue: "calendar".into(), warmup: 50.0, seed: 1, scan: false,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(k) = it.next() {
+        if k == "--scan" {
+            a.scan = true;
+            continue;
+        }
+        let v = it.next().ok_or(format!("{k} needs a value"))?;
+        let f = || v.parse::<f64>().map_err(|e| format!("{k} {v}: {e}"));
+        match k.as_str() {
+            "--alpha" => a.alpha = f()?,
+            "--n" => a.n = v.parse().map_err(|e| format!("{k} {v}: {e}"))?,
+            "--collisions-per-particle" => a.cpp = f()?,
+            "--density" => a.density = f()?,
+            "--shear-rate" => a.shear = f()?,
+            "--cell-width" => a.cell = f()?,
+            "--queue" => a.queue = v.clone(),
+            "--warmup" => a.warmup = f()?,
+            "--seed" => a.seed = v.parse().map_err(|e| format!("{k} {v}: {e}"))?,
+            _ => return Err(format!("unknown argument {k}")),
+        }
+    }
+    Ok(a)
+}
+
+/// Steady temperature of the Grad/BGK-type theory (paper Sec. IV C, d = 2)
+/// with the Enskog contact value, T_s ~ 1/chi^2: only a starting point.
+fn steady_temperature_estimate(alpha: f64, n: f64, a: f64) -> f64 {
+    let pi = std::f64::consts::PI;
+    let zeta = 2f64.sqrt() * pi.sqrt() * (1.0 - alpha * alpha) / 2.0;
+    let z = 8.0 * pi.sqrt() / (2f64.sqrt() * 4.0);
+    let beta = 0.5 * (1.0 + alpha) * (1.0 - (1.0 - alpha) / 4.0);
+    let a_s = z * (2.0 * zeta / (2.0 * z * beta)).sqrt() * (beta + zeta / z);
+    let phi = n * pi / 4.0;
+    let chi = (1.0 - 7.0 * phi / 16.0) / (1.0 - phi).powi(2);
+    let v = a / (n * a_s) / chi;
+    0.5 * v * v
+}
+
+fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<String, sim::SimError> {
+    let t_s = if a.shear > 0.0 { steady_temperature_estimate(a.alpha, a.density, a.shear) } else { 1.0 };
+    let params = SystemParams {
+        n_particles: n, density: a.density, alpha: a.alpha, shear_rate: a.shear, initial_temperature: t_s,
+    };
+    let mut sys: System<Q> = System::with_config(
+        &params, a.seed, Config { cell_width: a.cell, ..Config::default() },
+    )?;
+    sys.advance_collisions((a.warmup * n as f64 / 2.0) as u64)?;
+    let (c0, e0, s0) = (sys.collisions(), sys.events(), sys.stale_events());
+    let k = (cpp * n as f64 / 2.0) as u64;
+    let start = Instant::now();
+    sys.advance_collisions(k)?;
+    let secs = start.elapsed().as_secs_f64();
+    let coll = sys.collisions() - c0;
+    let ev = sys.events() - e0;
+    let m = sys.moments();
+    let (nx, ny) = sys.cells();
+    Ok(format!(
+        "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e}}}",
+        a.alpha, a.density, a.shear, a.queue, sys.box_side() / nx as f64, sys.stale_events() - s0,
+        ev as f64 / coll as f64, secs, coll as f64 / secs, secs * 1e9 / coll as f64, m.temperature(), t_s,
+        sys.max_overlap()
+    ))
+}
+
+fn main() {
+    let a = match parse() {
+        Ok(a) => a,
+        Err(e) => {
+            eprintln!("edmd-bench: {e}");
+            std::process::exit(2);
+        }
+    };
+    let sizes: Vec<usize> = if a.scan { vec![500, 1000, 2000, 5000, 10_000, 20_000, 50_000, 100_000] } else { vec![a.n] };
+    for n in sizes {
+        // shorter runs for the scan: cost per collision, not statistics
+        let cpp = if a.scan { a.cpp.min(20.0) } else { a.cpp };
+        let r = match a.queue.as_str() {
+            "tree" => measure::<TournamentTree>(&a, n, cpp),
+            _ => measure::<CalendarQueue>(&a, n, cpp),
+        };
+        match r {
+            Ok(line) => println!("{line}"),
+            Err(e) => {
+                eprintln!("edmd-bench: {e}");
+                std::process::exit(1);
+            }
+        }
+    }
+}

@@ -1,0 +1,155 @@
+//! Cell lists on the sheared-frame torus.
+//!
+//! Cells are rectangles in (xi, eta), i.e. parallelograms of tilt gamma in the
+//! lab. Two touching disks have |d eta| <= 1 and |d xi| <= sqrt(1 + gamma^2)
+//! <= sqrt(5)/2, so with cells at least that wide the 3x3 block around a
+//! disk's cell holds every disk it can hit before it leaves its cell.
+
+/// Smallest cell width along xi for |gamma| <= 1/2.
+pub const MIN_CELL_XI: f64 = 1.118_033_988_749_895;
+
+const NIL: u32 = u32::MAX;
+
+#[derive(Debug, Clone)]
+pub struct CellGrid {
+    pub nx: usize,
+    pub ny: usize,
+    pub wx: f64,
+    pub wy: f64,
+    head: Vec<u32>,
+    next: Vec<u32>,
+    prev: Vec<u32>,
+    cell: Vec<u32>,
+    cxy: Vec<[u32; 2]>,
+}
+
+impl CellGrid {
+    /// Grid of cells about `target` wide (never fewer than 3 per side).
+    /// Returns None when the box is too small for a 3x3 stencil.
+    pub fn new(l: f64, target: f64, n: usize) -> Option<Self> {
+        let nx = (l / target.max(MIN_CELL_XI)).floor() as usize;
+        let ny = (l / target.max(1.0)).floor() as usize;
+        let nx = nx.max(3);
+        let ny = ny.max(3);
+        if l / (nx as f64) < MIN_CELL_XI * (1.0 + 1e-12) || l / (ny as f64) < 1.0 + 1e-12 {
+            return None;
+        }
+        Some(Self {
+            nx,
+            ny,
+            wx: l / nx as f64,
+            wy: l / ny as f64,
+            head: vec![NIL; nx * ny],
+            next: vec![NIL; n],
+            prev: vec![NIL; n],
+            cell: vec![NIL; n],
+            cxy: vec![[0, 0]; n],
+        })
+    }
+
+    #[inline]
+    pub fn index(&self, cx: usize, cy: usize) -> usize {
+        cy * self.nx + cx
+    }
+
+    #[inline]
+    pub fn coords(&self, c: usize) -> (usize, usize) {
+        (c % self.nx, c / self.nx)
+    }
+
+    /// Cell containing a sheared-frame position already wrapped into [0, L).
+    pub fn locate(&self, xi: f64, eta: f64) -> usize {
+        let cx = ((xi / self.wx) as usize).min(self.nx - 1);
+        let cy = ((eta / self.wy) as usize).min(self.ny - 1);
+        self.index(cx, cy)
+    }
+
+    #[inline]
+    pub fn cell_of(&self, i: usize) -> usize {
+        self.cell[i] as usize
+    }
+
+    /// Column and row of particle i's cell.
+    #[inline]
+    pub fn coords_of(&self, i: usize) -> (usize, usize) {
+        let c = self.cxy[i];
+        (c[0] as usize, c[1] as usize)
+    }
+
+    pub fn clear(&mut self) {
+        self.head.fill(NIL);
+        self.next.fill(NIL);
+        self.prev.fill(NIL);
+        self.cell.fill(NIL);
+    }
+
+    #[inline]
+    pub fn insert(&mut self, i: usize, c: usize) {
+        let h = self.head[c];
+        self.next[i] = h;
+        self.prev[i] = NIL;
+        if h != NIL {
+            self.prev[h as usize] = i as u32;
+        }
+        self.head[c] = i as u32;
+        self.cell[i] = c as u32;
+        self.cxy[i] = [(c % self.nx) as u32, (c / self.nx) as u32];
+    }
+
+    /// Inserts i into the cell at column cx, row cy (no division).
+    #[inline]
+    pub fn insert_at(&mut self, i: usize, cx: usize, cy: usize) {
+        let c = cy * self.nx + cx;
+        let h = self.head[c];
+        self.next[i] = h;
+        self.prev[i] = NIL;
+        if h != NIL {
+            self.prev[h as usize] = i as u32;
+        }
+        self.head[c] = i as u32;
+        self.cell[i] = c as u32;
+        self.cxy[i] = [cx as u32, cy as u32];
+    }
+
+    #[inline]
+    pub fn remove(&mut self, i: usize) {
+        let (p, n) = (self.prev[i], self.next[i]);
+        if p != NIL {
+            self.next[p as usize] = n;
+        } else {
+            self.head[self.cell[i] as usize] = n;
+        }
+        if n != NIL {
+            self.prev[n as usize] = p;
+        }
+    }
+
+    /// Calls `f` for every particle in cell `c`.
+    #[inline]
+    pub fn for_each_in(&self, c: usize, mut f: impl FnMut(usize)) {
+        let mut k = self.head[c];
+        while k != NIL {
+            f(k as usize);
+            k = self.next[k as usize];
+        }
+    }
+
+    /// Neighbour column/row with periodic wrap.
+    #[inline]
+    pub fn shift(k: usize, d: isize, n: usize) -> usize {
+        let m = k as isize + d;
+        if m < 0 {
+            (m + n as isize) as usize
+        } else if m >= n as isize {
+            (m - n as isize) as usize
+        } else {
+            m as usize
+        }
+    }
+
+    /// Column before, at and after `k` with periodic wrap.
+    #[inline]
+    pub fn around(k: usize, n: usize) -> [usize; 3] {
+        [if k == 0 { n - 1 } else { k - 1 }, k, if k + 1 == n { 0 } else { k + 1 }]
+    }
+}

@@ -1,0 +1,566 @@
+//! The event loop: one scheduled event per particle (the earlier of its next
+//! collision and its next cell crossing), stale pair events detected through
+//! per-particle collision counters, and periodic rebuilds that remap the
+//! strain and rebase the clock.
+
+use super::cells::CellGrid;
+use super::collision::{collision_impulse, contact_time};
+use super::geometry::{exit_time, wrap, Particle, ShearFrame};
+use super::init;
+use super::queue::{CalendarQueue, EventQueue};
+use crate::{Homogeneity, MomentSums, SimError, SystemParams};
+use rand::SeedableRng;
+use rand::rngs::Xoshiro256PlusPlus;
+
+/// Tunable numerics (no effect on the physics beyond round-off).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Config {
+    /// Target cell width in sigma (the grid uses the nearest width >= this
+    /// that divides L; at least sqrt(5)/2 along xi).
+    pub cell_width: f64,
+    /// Rebase the clock after this many collisions per particle when no
+    /// strain remap happens first.
+    pub rebase_collisions_per_particle: f64,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config { cell_width: 5.0, rebase_collisions_per_particle: 20.0 }
+    }
+}
+
+/// Consecutive collisions of one disk, each within `RAPID_DT` of the previous
+/// one, that are taken as inelastic collapse. A healthy gas at packing 0.5 and
+/// T = T(0) has a mean interval ~ 5e-2, so 1000 intervals below 1e-9 in a row
+/// never happen by chance.
+pub const RAPID_COUNT: u32 = 1000;
+pub const RAPID_DT: f64 = 1e-9;
+
+#[derive(Debug, Clone, Copy)]
+struct Pending {
+    coll_t: f64,
+    partner: u32,
+    partner_count: u32,
+    cross_t: f64,
+    /// +-1: along xi, +-2: along eta.
+    cross_dir: i8,
+}
+
+const NONE: Pending =
+    Pending { coll_t: f64::INFINITY, partner: u32::MAX, partner_count: 0, cross_t: f64::INFINITY, cross_dir: 0 };
+
+/// What one call of [`System::step`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Event {
+    Collision,
+    CellCrossing,
+    /// A pair event invalidated by a later collision of the partner.
+    Stale,
+    /// Strain remap gamma -> gamma -/+ 1 with a full rebuild.
+    Remap,
+    /// Nothing can ever happen again (all disks at rest, say).
+    Idle,
+}
+
+/// The state of one EDMD trajectory.
+pub struct System<Q: EventQueue = CalendarQueue> {
+    frame: ShearFrame,
+    alpha: f64,
+    p: Vec<Particle>,
+    pend: Vec<Pending>,
+    count: Vec<u32>,
+    grid: CellGrid,
+    queue: Q,
+    config: Config,
+    /// Local clock (time since the last rebuild) and total time at local 0.
+    now: f64,
+    base: f64,
+    next_remap: f64,
+    collisions: u64,
+    events: u64,
+    stale: u64,
+    max_overlap: f64,
+    virial: [f64; 3],
+    last_coll: Vec<f64>,
+    burst_start: Vec<f64>,
+    rapid: Vec<u32>,
+    collisions_at_rebuild: u64,
+    events_at_rebuild: u64,
+    events_since_collision: u64,
+}
+
+impl System<CalendarQueue> {
+    /// Random initial state from the parameters and the seed only.
+    pub fn new(params: &SystemParams, seed: u64) -> Result<Self, SimError> {
+        Self::with_config(params, seed, Config::default())
+    }
+}
+
+impl<Q: EventQueue> System<Q> {
+    pub fn with_config(params: &SystemParams, seed: u64, config: Config) -> Result<Self, SimError> {
+        let n = params.n_particles;
+        let l = params.box_side();
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let pos = init::place(n, l, &mut rng)?;
+        let vel = init::maxwellian(n, params.initial_temperature, &mut rng);
+        Self::from_state(l, params.alpha, params.shear_rate, &pos, &vel, config)
+    }
+
+    /// A given initial state at strain 0: lab positions in [0, L)^2 and
+    /// peculiar velocities. The shear rate may be negative (time reversal).
+    pub fn from_state(
+        l: f64,
+        alpha: f64,
+        shear_rate: f64,
+        positions: &[(f64, f64)],
+        velocities: &[[f64; 2]],
+        config: Config,
+    ) -> Result<Self, SimError> {
+        let n = positions.len();
+        if velocities.len() != n || n < 2 {
+            return Err(SimError::Internal("state needs >= 2 positions and as many velocities".into()));
+        }
+        let grid = CellGrid::new(l, config.cell_width, n).ok_or(SimError::InvalidParameter {
+            name: "n_particles / density",
+            value: format!("box side {l}"),
+            allowed: "a box side of at least 3.36 sigma (3 cells of width sqrt(5)/2)",
+        })?;
+        let mut s = Self {
+            frame: ShearFrame { l, a: shear_rate, gamma0: 0.0 },
+            alpha,
+            p: init::particles(positions, velocities),
+            pend: vec![NONE; n],
+            count: vec![0; n],
+            grid,
+            queue: Q::with_capacity(n),
+            config,
+            now: 0.0,
+            base: 0.0,
+            next_remap: f64::INFINITY,
+            collisions: 0,
+            events: 0,
+            stale: 0,
+            max_overlap: 0.0,
+            virial: [0.0; 3],
+            last_coll: vec![f64::NEG_INFINITY; n],
+            burst_start: vec![0.0; n],
+            rapid: vec![0; n],
+            collisions_at_rebuild: 0,
+            events_at_rebuild: 0,
+            events_since_collision: 0,
+        };
+        s.rebuild(false);
+        Ok(s)
+    }
+
+    pub fn n(&self) -> usize {
+        self.p.len()
+    }
+    pub fn box_side(&self) -> f64 {
+        self.frame.l
+    }
+    pub fn shear_rate(&self) -> f64 {
+        self.frame.a
+    }
+    /// Total simulated time.
+    pub fn time(&self) -> f64 {
+        self.base + self.now
+    }
+    /// Strain gamma in [-1/2, 1/2]; the Lees-Edwards offset is gamma L mod L.
+    pub fn strain(&self) -> f64 {
+        self.frame.gamma(self.now)
+    }
+    pub fn collisions(&self) -> u64 {
+        self.collisions
+    }
+    pub fn events(&self) -> u64 {
+        self.events
+    }
+    pub fn stale_events(&self) -> u64 {
+        self.stale
+    }
+    pub fn max_overlap(&self) -> f64 {
+        self.max_overlap
+    }
+    pub fn cells(&self) -> (usize, usize) {
+        (self.grid.nx, self.grid.ny)
+    }
+
+    /// Collisional transfer sum r_ij (x) Delta p_i ([xx, xy, yy]) since the last call.
+    pub fn take_virial(&mut self) -> [f64; 3] {
+        std::mem::take(&mut self.virial)
+    }
+
+    /// Every disk streamed to the current time (not stored).
+    pub fn current(&self) -> impl Iterator<Item = Particle> + '_ {
+        self.p.iter().map(move |q| self.frame.stream(q, self.now))
+    }
+
+    /// Sheared-frame positions (xi, eta) in [0, L)^2 and peculiar velocities now.
+    pub fn state(&self) -> Vec<(f64, f64, f64, f64)> {
+        let l = self.frame.l;
+        self.current().map(|q| (wrap(q.xi, l), wrap(q.eta, l), q.vx, q.vy)).collect()
+    }
+
+    /// Totals of the peculiar-velocity monomials now.
+    pub fn moments(&self) -> MomentSums {
+        let mut m = MomentSums::default();
+        for q in self.current() {
+            m.add(q.vx, q.vy);
+        }
+        m
+    }
+
+    /// Total peculiar momentum and kinetic energy sum V^2 / 2 now.
+    pub fn momentum_energy(&self) -> ([f64; 2], f64) {
+        self.current().fold(([0.0, 0.0], 0.0), |(p, e), q| {
+            ([p[0] + q.vx, p[1] + q.vy], e + 0.5 * (q.vx * q.vx + q.vy * q.vy))
+        })
+    }
+
+    /// Lowest Fourier modes in the sheared frame (see [`Homogeneity`]).
+    pub fn homogeneity(&self) -> Homogeneity {
+        let l = self.frame.l;
+        let k = 2.0 * std::f64::consts::PI / l;
+        let (mut cx, mut sx, mut cy, mut sy, mut cv, mut sv, mut v2) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for q in self.current() {
+            let (s1, c1) = (k * q.xi).sin_cos();
+            let (s2, c2) = (k * q.eta).sin_cos();
+            cx += c1;
+            sx += s1;
+            cy += c2;
+            sy += s2;
+            cv += q.vx * c2;
+            sv += q.vx * s2;
+            v2 += q.vx * q.vx + q.vy * q.vy;
+        }
+        let n = self.p.len() as f64;
+        let t = v2 / (2.0 * n);
+        Homogeneity {
+            density_mode_x: cx.hypot(sx) / n,
+            density_mode_y: cy.hypot(sy) / n,
+            velocity_profile_mode: if t > 0.0 { 2.0 * cv.hypot(sv) / n / t.sqrt() } else { 0.0 },
+        }
+    }
+
+    /// Largest overlap 1 - |r_ij| over all pairs now (O(N) via the cells).
+    pub fn current_max_overlap(&self) -> f64 {
+        let cur: Vec<Particle> = self.current().collect();
+        let g = self.frame.gamma(self.now);
+        let mut worst: f64 = 0.0;
+        for i in 0..cur.len() {
+            self.for_neighbours(i, |j| {
+                if j > i {
+                    let (r, _) = self.frame.relative(&cur[i], &cur[j], g);
+                    worst = worst.max(1.0 - (r[0] * r[0] + r[1] * r[1]).sqrt());
+                }
+            });
+        }
+        worst
+    }
+
+    /// Time reversal: V -> -V and a -> -a (the lab velocities flip).
+    pub fn reverse(&mut self) {
+        self.rebuild(false);
+        for q in &mut self.p {
+            q.vx = -q.vx;
+            q.vy = -q.vy;
+        }
+        self.frame.a = -self.frame.a;
+        self.rebuild(false);
+    }
+
+    /// True when no event can ever happen again.
+    pub fn is_idle(&mut self) -> bool {
+        !self.queue.min().1.is_finite() && !self.next_remap.is_finite()
+    }
+
+    /// Processes the next event.
+    pub fn step(&mut self) -> Result<Event, SimError> {
+        let (i, t) = self.queue.min();
+        if t > self.next_remap {
+            self.now = self.next_remap;
+            self.rebuild(true);
+            return Ok(Event::Remap);
+        }
+        if !t.is_finite() {
+            return Ok(Event::Idle);
+        }
+        self.now = t;
+        let pe = self.pend[i];
+        if pe.coll_t <= pe.cross_t {
+            let j = pe.partner as usize;
+            if self.count[j] != pe.partner_count {
+                self.stale += 1;
+                self.p[i] = self.frame.stream(&self.p[i], t);
+                let next = self.predict(i);
+                self.queue.set(i, next);
+                return Ok(Event::Stale);
+            }
+            self.events += 1;
+            self.collide(i, j)?;
+            if self.collisions - self.collisions_at_rebuild
+                >= (self.config.rebase_collisions_per_particle * self.p.len() as f64) as u64
+            {
+                self.rebuild(false);
+            }
+            Ok(Event::Collision)
+        } else {
+            self.events += 1;
+            self.events_since_collision += 1;
+            if self.events_since_collision > 1000 * self.p.len() as u64 + 1_000_000 {
+                return Err(SimError::Internal(format!(
+                    "{} events without a collision at t = {}",
+                    self.events_since_collision,
+                    self.time()
+                )));
+            }
+            self.cross(i, pe.cross_dir);
+            Ok(Event::CellCrossing)
+        }
+    }
+
+    /// Runs until `k` more collisions have happened.
+    pub fn advance_collisions(&mut self, k: u64) -> Result<(), SimError> {
+        let target = self.collisions + k;
+        while self.collisions < target {
+            if self.step()? == Event::Idle {
+                break;
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs until total time `t_end` (no-op if already past it).
+    pub fn advance_to(&mut self, t_end: f64) -> Result<(), SimError> {
+        loop {
+            let local = t_end - self.base;
+            let (_, t) = self.queue.min();
+            if t.min(self.next_remap) > local {
+                if local > self.now {
+                    self.now = local;
+                }
+                return Ok(());
+            }
+            self.step()?;
+        }
+    }
+
+    #[inline]
+    fn for_neighbours(&self, i: usize, mut f: impl FnMut(usize)) {
+        let g = &self.grid;
+        let (cx, cy) = g.coords_of(i);
+        let cols = CellGrid::around(cx, g.nx);
+        for row in CellGrid::around(cy, g.ny) {
+            let base = row * g.nx;
+            for col in cols {
+                g.for_each_in(base + col, &mut f);
+            }
+        }
+    }
+
+    /// Contact time (absolute, local clock) of i, already at `now`, with j.
+    #[inline]
+    fn pair_time(&self, pi: &Particle, j: usize, gamma: f64) -> f64 {
+        let pj = self.frame.stream(&self.p[j], self.now);
+        let (r, g) = self.frame.relative(pi, &pj, gamma);
+        self.now + contact_time(r, g)
+    }
+
+    /// Full prediction for i (already streamed to `now`): earliest collision
+    /// over the 3x3 block and next cell crossing. Returns the event time.
+    fn predict(&mut self, i: usize) -> f64 {
+        let pi = self.p[i];
+        let gamma = self.frame.gamma(self.now);
+        let mut best = f64::INFINITY;
+        let mut partner = u32::MAX;
+        self.for_neighbours(i, |j| {
+            if j != i {
+                let t = self.pair_time(&pi, j, gamma);
+                if t < best {
+                    best = t;
+                    partner = j as u32;
+                }
+            }
+        });
+        let pc = if partner != u32::MAX { self.count[partner as usize] } else { 0 };
+        let (cross_t, cross_dir) = self.crossing(i);
+        self.pend[i] = Pending { coll_t: best, partner, partner_count: pc, cross_t, cross_dir };
+        best.min(cross_t)
+    }
+
+    /// Next crossing of the walls of i's cell (i at `now`).
+    #[inline]
+    fn crossing(&self, i: usize) -> (f64, i8) {
+        let q = &self.p[i];
+        let g = &self.grid;
+        let (cx, cy) = g.coords_of(i);
+        let b = q.vx - self.frame.gamma(self.now) * q.vy;
+        let (tx, sx) =
+            exit_time(q.xi, b, self.frame.a * q.vy, cx as f64 * g.wx, (cx + 1) as f64 * g.wx);
+        let (ty, sy) = exit_time(q.eta, q.vy, 0.0, cy as f64 * g.wy, (cy + 1) as f64 * g.wy);
+        if tx <= ty { (self.now + tx, sx) } else { (self.now + ty, 2 * sy) }
+    }
+
+    fn collide(&mut self, i: usize, j: usize) -> Result<(), SimError> {
+        let t = self.now;
+        let mut pi = self.frame.stream(&self.p[i], t);
+        let mut pj = self.frame.stream(&self.p[j], t);
+        let (r, g) = self.frame.relative(&pi, &pj, self.frame.gamma(t));
+        let dist = (r[0] * r[0] + r[1] * r[1]).sqrt();
+        self.max_overlap = self.max_overlap.max(1.0 - dist);
+        let dv = collision_impulse(r, g, self.alpha);
+        pi.vx += dv[0];
+        pi.vy += dv[1];
+        pj.vx -= dv[0];
+        pj.vy -= dv[1];
+        self.virial[0] += r[0] * dv[0];
+        self.virial[1] += r[0] * dv[1];
+        self.virial[2] += r[1] * dv[1];
+        self.p[i] = pi;
+        self.p[j] = pj;
+        self.count[i] = self.count[i].wrapping_add(1);
+        self.count[j] = self.count[j].wrapping_add(1);
+        self.collisions += 1;
+        self.events_since_collision = 0;
+        for k in [i, j] {
+            if t - self.last_coll[k] < RAPID_DT {
+                self.rapid[k] += 1;
+                if self.rapid[k] >= RAPID_COUNT {
+                    return Err(SimError::InelasticCollapse {
+                        i,
+                        j,
+                        count: self.rapid[k],
+                        window: t - self.burst_start[k],
+                        time: self.time(),
+                    });
+                }
+            } else {
+                self.rapid[k] = 0;
+                self.burst_start[k] = t;
+            }
+            self.last_coll[k] = t;
+        }
+        let ti = self.predict(i);
+        self.queue.set(i, ti);
+        let tj = self.predict(j);
+        self.queue.set(j, tj);
+        Ok(())
+    }
+
+    /// Moves i into the next cell and scans only the newly adjacent row or
+    /// column, keeping the collision predicted so far if still valid.
+    fn cross(&mut self, i: usize, dir: i8) {
+        let l = self.frame.l;
+        let mut q = self.frame.stream(&self.p[i], self.now);
+        let (nx, ny) = (self.grid.nx, self.grid.ny);
+        let (mut cx, mut cy) = self.grid.coords_of(i);
+        match dir {
+            1 => {
+                cx += 1;
+                if cx == nx {
+                    cx = 0;
+                    q.xi -= l;
+                }
+            }
+            -1 => {
+                if cx == 0 {
+                    cx = nx - 1;
+                    q.xi += l;
+                } else {
+                    cx -= 1;
+                }
+            }
+            2 => {
+                cy += 1;
+                if cy == ny {
+                    cy = 0;
+                    q.eta -= l;
+                }
+            }
+            _ => {
+                if cy == 0 {
+                    cy = ny - 1;
+                    q.eta += l;
+                } else {
+                    cy -= 1;
+                }
+            }
+        }
+        self.p[i] = q;
+        self.grid.remove(i);
+        self.grid.insert_at(i, cx, cy);
+        let pe = self.pend[i];
+        if pe.coll_t.is_finite() && self.count[pe.partner as usize] != pe.partner_count {
+            let t = self.predict(i);
+            self.queue.set(i, t);
+            return;
+        }
+        let gamma = self.frame.gamma(self.now);
+        let (mut best, mut partner, mut pc) = (pe.coll_t, pe.partner, pe.partner_count);
+        let g = &self.grid;
+        let mut scan = |cell: usize| {
+            g.for_each_in(cell, |j| {
+                if j != i {
+                    let t = self.pair_time(&q, j, gamma);
+                    if t < best {
+                        best = t;
+                        partner = j as u32;
+                        pc = self.count[j];
+                    }
+                }
+            })
+        };
+        match dir {
+            1 | -1 => {
+                let col = CellGrid::shift(cx, dir as isize, nx);
+                for row in CellGrid::around(cy, ny) {
+                    scan(row * nx + col);
+                }
+            }
+            _ => {
+                let base = CellGrid::shift(cy, (dir / 2) as isize, ny) * nx;
+                for col in CellGrid::around(cx, nx) {
+                    scan(base + col);
+                }
+            }
+        }
+        let (cross_t, cross_dir) = self.crossing(i);
+        self.pend[i] = Pending { coll_t: best, partner, partner_count: pc, cross_t, cross_dir };
+        self.queue.set(i, best.min(cross_t));
+    }
+
+    /// Streams every disk to `now`, optionally remaps the strain by one unit,
+    /// rebases the clock to 0, rebins and re-predicts everything.
+    fn rebuild(&mut self, remap: bool) {
+        let now = self.now;
+        let l = self.frame.l;
+        let a = self.frame.a;
+        let shift = if remap { a.signum() } else { 0.0 };
+        for q in &mut self.p {
+            let mut s = self.frame.stream(q, now);
+            s.xi = wrap(s.xi + shift * (s.eta - 0.5 * l), l);
+            s.eta = wrap(s.eta, l);
+            s.t = 0.0;
+            *q = s;
+        }
+        self.frame.gamma0 = if remap { -0.5 * a.signum() } else { self.frame.gamma(now) };
+        for t in self.last_coll.iter_mut().chain(self.burst_start.iter_mut()) {
+            *t -= now;
+        }
+        let rate = if now > 0.0 { (self.events - self.events_at_rebuild) as f64 / now } else { 0.0 };
+        self.base += now;
+        self.now = 0.0;
+        self.grid.clear();
+        for i in 0..self.p.len() {
+            let c = self.grid.locate(self.p[i].xi, self.p[i].eta);
+            self.grid.insert(i, c);
+        }
+        let times: Vec<f64> = (0..self.p.len()).map(|i| self.predict(i)).collect();
+        self.queue.rebuild(&times, 0.0, rate);
+        self.next_remap =
+            if a != 0.0 { (0.5 * a.signum() - self.frame.gamma0) / a } else { f64::INFINITY };
+        self.collisions_at_rebuild = self.collisions;
+        self.events_at_rebuild = self.events;
+    }
+}

@@ -1,0 +1,261 @@
+//! Event queues holding exactly one scheduled time per particle.
+//!
+//! Each particle owns one slot, so rescheduling replaces its entry in place and
+//! stale entries never accumulate; validity of a pair event is checked on pop
+//! through the partner's collision counter (see `engine`).
+//!
+//! [`CalendarQueue`] (Brown 1988) has O(1) expected cost per operation when
+//! the bucket width tracks the event rate; [`TournamentTree`] is the
+//! O(log N) alternative, kept for comparison (`edmd-bench --queue tree`).
+
+pub trait EventQueue {
+    fn with_capacity(n: usize) -> Self;
+    /// Replaces all entries; `now` is the current time, `rate` the expected
+    /// number of events per unit time (0 if unknown).
+    fn rebuild(&mut self, times: &[f64], now: f64, rate: f64);
+    fn set(&mut self, i: usize, t: f64);
+    /// The earliest entry (index, time); time is infinite if nothing is scheduled.
+    fn min(&mut self) -> (usize, f64);
+}
+
+const NIL: u32 = u32::MAX;
+
+/// Calendar queue with unsorted doubly-linked buckets.
+#[derive(Debug, Clone)]
+pub struct CalendarQueue {
+    time: Vec<f64>,
+    key: Vec<i64>,
+    next: Vec<u32>,
+    prev: Vec<u32>,
+    head: Vec<u32>,
+    mask: usize,
+    inv_width: f64,
+    cur: i64,
+    finite: usize,
+}
+
+impl CalendarQueue {
+    #[inline]
+    fn unlink(&mut self, i: usize) {
+        if self.key[i] == i64::MAX {
+            return;
+        }
+        let (p, n) = (self.prev[i], self.next[i]);
+        if p != NIL {
+            self.next[p as usize] = n;
+        } else {
+            let b = (self.key[i] as usize) & self.mask;
+            self.head[b] = n;
+        }
+        if n != NIL {
+            self.prev[n as usize] = p;
+        }
+        self.key[i] = i64::MAX;
+        self.finite -= 1;
+    }
+
+    #[inline]
+    fn link(&mut self, i: usize, t: f64) {
+        self.time[i] = t;
+        if !t.is_finite() {
+            self.key[i] = i64::MAX;
+            return;
+        }
+        // times are >= 0 on the rebased clock, so truncation is the floor
+        let k = ((t * self.inv_width) as i64).max(self.cur);
+        self.key[i] = k;
+        let b = (k as usize) & self.mask;
+        let h = self.head[b];
+        self.next[i] = h;
+        self.prev[i] = NIL;
+        if h != NIL {
+            self.prev[h as usize] = i as u32;
+        }
+        self.head[b] = i as u32;
+        self.finite += 1;
+    }
+}
+
+impl EventQueue for CalendarQueue {
+    fn with_capacity(n: usize) -> Self {
+        let nb = (2 * n).next_power_of_two().max(16);
+        Self {
+            time: vec![f64::INFINITY; n],
+            key: vec![i64::MAX; n],
+            next: vec![NIL; n],
+            prev: vec![NIL; n],
+            head: vec![NIL; nb],
+            mask: nb - 1,
+            inv_width: 1.0,
+            cur: 0,
+            finite: 0,
+        }
+    }
+
+    fn rebuild(&mut self, times: &[f64], now: f64, rate: f64) {
+        let rate = if rate > 0.0 && rate.is_finite() {
+            rate
+        } else {
+            // each particle's next event is about its mean horizon ahead
+            let (s, c) = times
+                .iter()
+                .filter(|t| t.is_finite())
+                .fold((0.0, 0usize), |(s, c), t| (s + (t - now).max(0.0), c + 1));
+            if c == 0 || s <= 0.0 { 1.0 } else { (c * c) as f64 / s }
+        };
+        // about two due events per bucket
+        let width = 2.0 / rate;
+        self.inv_width = 1.0 / width;
+        self.head.fill(NIL);
+        self.key.fill(i64::MAX);
+        self.finite = 0;
+        self.cur = (now * self.inv_width) as i64;
+        for (i, &t) in times.iter().enumerate() {
+            self.link(i, t);
+        }
+    }
+
+    #[inline]
+    fn set(&mut self, i: usize, t: f64) {
+        self.unlink(i);
+        self.link(i, t);
+    }
+
+    #[inline]
+    fn min(&mut self) -> (usize, f64) {
+        if self.finite == 0 {
+            return (0, f64::INFINITY);
+        }
+        let mut scanned = 0usize;
+        loop {
+            let b = (self.cur as usize) & self.mask;
+            let mut best = NIL;
+            let mut bt = f64::INFINITY;
+            let mut k = self.head[b];
+            while k != NIL {
+                let ku = k as usize;
+                if self.key[ku] <= self.cur && self.time[ku] < bt {
+                    bt = self.time[ku];
+                    best = k;
+                }
+                k = self.next[ku];
+            }
+            if best != NIL {
+                return (best as usize, bt);
+            }
+            self.cur += 1;
+            scanned += 1;
+            if scanned > self.mask {
+                // a whole year empty: jump straight to the earliest entry
+                let mut kmin = i64::MAX;
+                for (&key, _) in self.key.iter().zip(&self.time) {
+                    kmin = kmin.min(key);
+                }
+                self.cur = kmin;
+                scanned = 0;
+            }
+        }
+    }
+}
+
+/// Complete binary tournament tree over the particles' times.
+#[derive(Debug, Clone)]
+pub struct TournamentTree {
+    leaves: usize,
+    time: Vec<f64>,
+    node: Vec<u32>,
+}
+
+impl TournamentTree {
+    #[inline]
+    fn winner(&self, a: u32, b: u32) -> u32 {
+        if self.time[b as usize] < self.time[a as usize] { b } else { a }
+    }
+}
+
+impl EventQueue for TournamentTree {
+    fn with_capacity(n: usize) -> Self {
+        let leaves = n.next_power_of_two().max(2);
+        let mut t = Self { leaves, time: vec![f64::INFINITY; leaves], node: vec![0; 2 * leaves] };
+        for i in 0..leaves {
+            t.node[leaves + i] = i as u32;
+        }
+        t
+    }
+
+    fn rebuild(&mut self, times: &[f64], _now: f64, _rate: f64) {
+        self.time[..times.len()].copy_from_slice(times);
+        for k in (1..self.leaves).rev() {
+            self.node[k] = self.winner(self.node[2 * k], self.node[2 * k + 1]);
+        }
+    }
+
+    #[inline]
+    fn set(&mut self, i: usize, t: f64) {
+        self.time[i] = t;
+        let mut k = (self.leaves + i) / 2;
+        while k >= 1 {
+            self.node[k] = self.winner(self.node[2 * k], self.node[2 * k + 1]);
+            k /= 2;
+        }
+    }
+
+    #[inline]
+    fn min(&mut self) -> (usize, f64) {
+        let w = self.node[1] as usize;
+        (w, self.time[w])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Both queues against a linear scan on a random schedule/pop sequence.
+    fn exercise<Q: EventQueue>() {
+        let n = 300;
+        let mut state = 12345u64;
+        let mut rnd = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut times: Vec<f64> = (0..n).map(|_| rnd() * 10.0).collect();
+        times[7] = f64::INFINITY;
+        let mut q = Q::with_capacity(n);
+        q.rebuild(&times, 0.0, 0.0);
+        let mut now = 0.0;
+        for step in 0..20_000 {
+            let (i, t) = q.min();
+            let (ri, rt) = times
+                .iter()
+                .enumerate()
+                .fold((0, f64::INFINITY), |a, (k, &x)| if x < a.1 { (k, x) } else { a });
+            assert_eq!(t, rt, "step {step}");
+            assert_eq!(times[i], rt);
+            let _ = ri;
+            now = t;
+            // reschedule the popped one and sometimes another into the future
+            let nt = if step % 97 == 0 { f64::INFINITY } else { now + rnd() * rnd() * 30.0 };
+            times[i] = nt;
+            q.set(i, nt);
+            if step % 3 == 0 {
+                let j = (rnd() * n as f64) as usize % n;
+                let nt = now + rnd() * 5.0;
+                times[j] = nt;
+                q.set(j, nt);
+            }
+        }
+    }
+
+    #[test]
+    fn calendar_queue_pops_in_order() {
+        exercise::<CalendarQueue>();
+    }
+
+    #[test]
+    fn tournament_tree_pops_in_order() {
+        exercise::<TournamentTree>();
+    }
+}

@@ -1,0 +1,124 @@
+//! Run parameters shared by both engines, with validation.
+
+use crate::SimError;
+use serde::{Deserialize, Serialize};
+
+/// Which engine integrates the dynamics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Engine {
+    /// Event-driven molecular dynamics with Lees-Edwards boundaries.
+    Edmd,
+    /// Direct simulation Monte Carlo of the homogeneous Boltzmann equation.
+    Dsmc,
+}
+
+/// The physical system, in units m = sigma = T(0) = 1.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SystemParams {
+    /// Number of disks N.
+    pub n_particles: usize,
+    /// Number density n sigma^2; the box side is L = sqrt(N / n).
+    pub density: f64,
+    /// Coefficient of normal restitution alpha in (0, 1].
+    pub alpha: f64,
+    /// Shear rate a, in units sqrt(T(0)/m)/sigma; flow u = a y e_x.
+    pub shear_rate: f64,
+    /// Temperature of the initial Maxwellian (peculiar velocities).
+    pub initial_temperature: f64,
+}
+
+impl SystemParams {
+    /// Box side L = sqrt(N / n).
+    pub fn box_side(&self) -> f64 {
+        (self.n_particles as f64 / self.density).sqrt()
+    }
+
+    /// Packing fraction phi = n pi sigma^2 / 4 (d = 2).
+    pub fn packing_fraction(&self) -> f64 {
+        self.density * std::f64::consts::PI / 4.0
+    }
+}
+
+/// When samples are taken during the measurement window.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SampleEvery {
+    /// Every this many collisions per particle (2 x collisions / N).
+    CollisionsPerParticle(f64),
+    /// Every this much simulated time (units sigma sqrt(m/T(0))).
+    Time(f64),
+}
+
+/// Everything that determines one trajectory, besides its seed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSpec {
+    pub engine: Engine,
+    pub system: SystemParams,
+    /// Collisions per particle run and discarded before measuring.
+    pub transient_collisions_per_particle: f64,
+    /// Length of the measurement window, in collisions per particle.
+    pub measure_collisions_per_particle: f64,
+    /// Sampling interval during the measurement window.
+    pub sample_every: SampleEvery,
+    /// DSMC only: multiplies the Boltzmann collision rate (e.g. the Enskog
+    /// contact value chi(phi) to mimic MD). Must be 1 for EDMD.
+    pub collision_rate_factor: f64,
+}
+
+impl RunSpec {
+    /// Checks every parameter against its allowed range.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let s = &self.system;
+        fn bad(name: &'static str, value: impl ToString, allowed: &'static str) -> SimError {
+            SimError::InvalidParameter { name, value: value.to_string(), allowed }
+        }
+        if s.n_particles < 2 {
+            return Err(bad("n_particles", s.n_particles, "an integer >= 2"));
+        }
+        if !(s.density.is_finite() && s.density > 0.0) {
+            return Err(bad("density", s.density, "a finite number > 0"));
+        }
+        if !(s.alpha > 0.0 && s.alpha <= 1.0) {
+            return Err(bad("alpha", s.alpha, "a number in (0, 1]"));
+        }
+        if !(s.shear_rate.is_finite() && s.shear_rate >= 0.0) {
+            return Err(bad("shear_rate", s.shear_rate, "a finite number >= 0"));
+        }
+        if !(s.initial_temperature.is_finite() && s.initial_temperature > 0.0) {
+            return Err(bad("initial_temperature", s.initial_temperature, "a finite number > 0"));
+        }
+        if !(self.transient_collisions_per_particle.is_finite()
+            && self.transient_collisions_per_particle >= 0.0)
+        {
+            return Err(bad(
+                "transient_collisions_per_particle",
+                self.transient_collisions_per_particle,
+                "a finite number >= 0",
+            ));
+        }
+        if !(self.measure_collisions_per_particle.is_finite()
+            && self.measure_collisions_per_particle > 0.0)
+        {
+            return Err(bad(
+                "measure_collisions_per_particle",
+                self.measure_collisions_per_particle,
+                "a finite number > 0",
+            ));
+        }
+        match self.sample_every {
+            SampleEvery::CollisionsPerParticle(x) | SampleEvery::Time(x) => {
+                if !(x.is_finite() && x > 0.0) {
+                    return Err(bad("sample_every", x, "a finite number > 0"));
+                }
+            }
+        }
+        if !(self.collision_rate_factor.is_finite() && self.collision_rate_factor > 0.0) {
+            return Err(bad("collision_rate_factor", self.collision_rate_factor, "a finite number > 0"));
+        }
+        if self.engine == Engine::Edmd && self.collision_rate_factor != 1.0 {
+            return Err(bad("collision_rate_factor", self.collision_rate_factor, "exactly 1 for the edmd engine"));
+        }
+        Ok(())
+    }
+}

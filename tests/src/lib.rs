@@ -1,0 +1,1 @@
+//! Cross-crate and snapshot tests live in `tests/tests/`.
