@@ -121,7 +121,7 @@ fn elastic_equilibrium_collision_frequency() {
     let s = spec(2000, 1.0, 0.0, 1.0, 0.0, 400.0, SampleEvery::CollisionsPerParticle(2.0));
     let mut nus = Vec::new();
     let mut kurt = Vec::new();
-    for seed in 0..4 {
+    for seed in 0..8 {
         let t = run(&s, seed);
         for x in &t.samples {
             assert!((x.moments.temperature() - 1.0).abs() < 1e-10);
@@ -134,11 +134,15 @@ fn elastic_equilibrium_collision_frequency() {
     let expect = 2.0 * n_eff(&s) * std::f64::consts::PI.sqrt();
     let (nu, se) = mean_sem(&nus);
     println!("elastic collision frequency {nu:.6} +- {se:.6}, Boltzmann {expect:.6}");
-    // Poisson counting alone gives 1/sqrt(1.6e6) = 0.08%; allow 0.4%.
-    assert!((nu / expect - 1.0).abs() < 0.004, "nu = {nu} vs {expect}");
+    // Poisson counting alone gives 1/sqrt(3.2e6) = 0.06%; allow 0.3%.
+    assert!((nu / expect - 1.0).abs() < 0.003, "nu = {nu} vs {expect}");
     let (k, kse) = mean_sem(&kurt);
-    println!("<V^4>/<V^2>^2 = {k:.5} +- {kse:.5} (Maxwell: 2)");
-    assert!((k - 2.0).abs() < 0.01);
+    // Fixed energy and momentum make it 2 D/(D + 2), D = 2(N - 1), i.e. 1.999.
+    // One sample has sd sqrt(320/N)/4 = 0.1; 8 x 200 nearly independent
+    // samples give 0.0025, so 0.01 is 4 sd.
+    let d = 2.0 * (2000.0 - 1.0);
+    println!("<V^4>/<V^2>^2 = {k:.5} +- {kse:.5} (microcanonical Maxwell: {:.5})", 2.0 * d / (d + 2.0));
+    assert!((k - 2.0 * d / (d + 2.0)).abs() < 0.01);
 }
 
 /// Exact energy identity of the shear drift: with alpha = 1,
@@ -168,13 +172,13 @@ fn elastic_viscous_heating_identity() {
 #[test]
 fn haff_law() {
     let alpha: f64 = 0.9;
-    let s = spec(4000, alpha, 0.0, 1.0, 0.0, 60.0, SampleEvery::CollisionsPerParticle(1.0));
+    let s = spec(4000, alpha, 0.0, 1.0, 0.0, 80.0, SampleEvery::CollisionsPerParticle(1.0));
     let a2 = 16.0 * (1.0 - alpha) * (1.0 - 2.0 * alpha * alpha)
         / (9.0 + 24.0 * 2.0 - alpha * (41.0 - 8.0 * 2.0) + 30.0 * alpha * alpha * (1.0 - alpha));
     let k_maxwell = (1.0 - alpha * alpha) * std::f64::consts::PI.sqrt() * n_eff(&s) / 2.0;
     let k_sonine = k_maxwell * (1.0 + 3.0 * a2 / 16.0);
     let mut slopes = Vec::new();
-    for seed in 0..6 {
+    for seed in 0..12 {
         let t = run(&s, 100 + seed);
         // Skip 10 collisions per particle: the Maxwellian start relaxes to the HCS.
         let pts: Vec<(f64, f64)> =
@@ -184,10 +188,6 @@ fn haff_law() {
         let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
         let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
         slopes.push(sxy / sxx);
-        // Also the law itself: T(t)/T_Haff(t) stays within 1% over the run.
-        let t_end = t.samples.last().unwrap();
-        let haff = 1.0 / (1.0 + k_sonine * t_end.time).powi(2);
-        println!("T_end/T_Haff - 1 = {:+.4}", t_end.moments.temperature() / haff - 1.0);
     }
     let (k, se) = mean_sem(&slopes);
     println!(

@@ -3,7 +3,9 @@
 //! Cells are rectangles in (xi, eta), i.e. parallelograms of tilt gamma in the
 //! lab. Two touching disks have |d eta| <= 1 and |d xi| <= sqrt(1 + gamma^2)
 //! <= sqrt(5)/2, so with cells at least that wide the 3x3 block around a
-//! disk's cell holds every disk it can hit before it leaves its cell.
+//! disk's cell holds every disk it can hit before it leaves its cell. At
+//! least 4 cells per side keep the periodic image of every stencil pair
+//! unique (see `geometry::ShearFrame::relative`).
 
 /// Smallest cell width along xi for |gamma| <= 1/2.
 pub const MIN_CELL_XI: f64 = 1.118_033_988_749_895;
@@ -24,13 +26,13 @@ pub struct CellGrid {
 }
 
 impl CellGrid {
-    /// Grid of cells about `target` wide (never fewer than 3 per side).
-    /// Returns None when the box is too small for a 3x3 stencil.
+    /// Grid of cells about `target` wide (never fewer than 4 per side).
+    /// Returns None when the box is too small for that.
     pub fn new(l: f64, target: f64, n: usize) -> Option<Self> {
         let nx = (l / target.max(MIN_CELL_XI)).floor() as usize;
         let ny = (l / target.max(1.0)).floor() as usize;
-        let nx = nx.max(3);
-        let ny = ny.max(3);
+        let nx = nx.max(4);
+        let ny = ny.max(4);
         if l / (nx as f64) < MIN_CELL_XI * (1.0 + 1e-12) || l / (ny as f64) < 1.0 + 1e-12 {
             return None;
         }

@@ -29,12 +29,15 @@ impl Default for Config {
     }
 }
 
-/// Consecutive collisions of one disk, each within `RAPID_DT` of the previous
-/// one, that are taken as inelastic collapse. A healthy gas at packing 0.5 and
-/// T = T(0) has a mean interval ~ 5e-2, so 1000 intervals below 1e-9 in a row
-/// never happen by chance.
-pub const RAPID_COUNT: u32 = 1000;
-pub const RAPID_DT: f64 = 1e-9;
+/// Consecutive collisions of one disk, each within `RAPID_DT` (units
+/// sigma sqrt(m/T(0))) of the previous one, that are taken as inelastic
+/// collapse. In a collapse the intervals shrink geometrically and round-off
+/// ends the sequence after a few tens of collisions (the cluster then moves
+/// as one), so the count must be modest. A healthy gas at packing 0.5 and
+/// T = T(0) has a mean interval ~ 5e-2: 20 intervals below 1e-6 in a row have
+/// probability ~ (2e-5)^20.
+pub const RAPID_COUNT: u32 = 20;
+pub const RAPID_DT: f64 = 1e-6;
 
 #[derive(Debug, Clone, Copy)]
 struct Pending {
@@ -87,6 +90,7 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     collisions_at_rebuild: u64,
     events_at_rebuild: u64,
     events_since_collision: u64,
+    last_event_time: f64,
 }
 
 impl System<CalendarQueue> {
@@ -123,7 +127,7 @@ impl<Q: EventQueue> System<Q> {
         let grid = CellGrid::new(l, config.cell_width, n).ok_or(SimError::InvalidParameter {
             name: "n_particles / density",
             value: format!("box side {l}"),
-            allowed: "a box side of at least 3.36 sigma (3 cells of width sqrt(5)/2)",
+            allowed: "a box side of at least 4.48 sigma (4 cells of width sqrt(5)/2)",
         })?;
         let mut s = Self {
             frame: ShearFrame { l, a: shear_rate, gamma0: 0.0 },
@@ -148,6 +152,7 @@ impl<Q: EventQueue> System<Q> {
             collisions_at_rebuild: 0,
             events_at_rebuild: 0,
             events_since_collision: 0,
+            last_event_time: 0.0,
         };
         s.rebuild(false);
         Ok(s)
@@ -270,6 +275,12 @@ impl<Q: EventQueue> System<Q> {
         self.rebuild(false);
     }
 
+    /// Scheduled (collision time, partner, crossing time, direction) of i, local clock.
+    pub fn pending(&self, i: usize) -> (f64, u32, f64, i8) {
+        let p = &self.pend[i];
+        (p.coll_t, p.partner, p.cross_t, p.cross_dir)
+    }
+
     /// True when no event can ever happen again.
     pub fn is_idle(&mut self) -> bool {
         !self.queue.min().1.is_finite() && !self.next_remap.is_finite()
@@ -307,13 +318,19 @@ impl<Q: EventQueue> System<Q> {
             Ok(Event::Collision)
         } else {
             self.events += 1;
-            self.events_since_collision += 1;
-            if self.events_since_collision > 1000 * self.p.len() as u64 + 1_000_000 {
-                return Err(SimError::Internal(format!(
-                    "{} events without a collision at t = {}",
-                    self.events_since_collision,
-                    self.time()
-                )));
+            // a cell-crossing loop that makes no progress in time is a bug
+            if t > self.last_event_time {
+                self.last_event_time = t;
+                self.events_since_collision = 0;
+            } else {
+                self.events_since_collision += 1;
+                if self.events_since_collision > 10 * self.p.len() as u64 + 1000 {
+                    return Err(SimError::Internal(format!(
+                        "{} cell crossings at the same time t = {}",
+                        self.events_since_collision,
+                        self.time()
+                    )));
+                }
             }
             self.cross(i, pe.cross_dir);
             Ok(Event::CellCrossing)
@@ -551,6 +568,7 @@ impl<Q: EventQueue> System<Q> {
         let rate = if now > 0.0 { (self.events - self.events_at_rebuild) as f64 / now } else { 0.0 };
         self.base += now;
         self.now = 0.0;
+        self.last_event_time = 0.0;
         self.grid.clear();
         for i in 0..self.p.len() {
             let c = self.grid.locate(self.p[i].xi, self.p[i].eta);

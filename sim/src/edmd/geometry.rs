@@ -54,8 +54,14 @@ impl ShearFrame {
         }
     }
 
-    /// Lab-frame minimum-image separation r_i - r_j and relative lab velocity
+    /// Lab-frame separation r_i - r_j and relative lab velocity
     /// v_i - v_j = V_i - V_j + a (y_i - y_j) e_x, both particles at the same time.
+    ///
+    /// The image is the minimum image on the sheared-frame torus (d eta, then
+    /// d xi), so that it is the image the cell stencil refers to: with at
+    /// least 4 cells per side, two disks in adjacent cells are less than L/2
+    /// apart in xi and in eta while they stay in their cells, and the image
+    /// cannot switch between a prediction and the collision.
     #[inline]
     pub fn relative(&self, pi: &Particle, pj: &Particle, gamma: f64) -> ([f64; 2], [f64; 2]) {
         let l = self.l;
@@ -66,20 +72,13 @@ impl ShearFrame {
         } else if dy < -half {
             dy += l;
         }
-        let mut dx = pi.xi - pj.xi + gamma * dy;
-        // |xi_i - xi_j| < L and |gamma dy| <= L/4: at most two shifts.
-        if dx > half {
-            dx -= l;
-            if dx > half {
-                dx -= l;
-            }
-        } else if dx < -half {
-            dx += l;
-            if dx < -half {
-                dx += l;
-            }
+        let mut dxi = pi.xi - pj.xi;
+        if dxi > half {
+            dxi -= l;
+        } else if dxi < -half {
+            dxi += l;
         }
-        ([dx, dy], [pi.vx - pj.vx + self.a * dy, pi.vy - pj.vy])
+        ([dxi + gamma * dy, dy], [pi.vx - pj.vx + self.a * dy, pi.vy - pj.vy])
     }
 }
 

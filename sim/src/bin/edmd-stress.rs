@@ -1,0 +1,114 @@
+//! Stress checks of the EDMD engine (outside CI): `cargo run --release -p sim
+//! --bin edmd-stress [-- --quick]`. Each check prints what it verified; the
+//! exit code is non-zero if any failed.
+
+use sim::edmd::System;
+use sim::{SimError, SystemParams};
+use std::time::Instant;
+
+fn p(n: usize, density: f64, alpha: f64, a: f64, t0: f64) -> SystemParams {
+    SystemParams { n_particles: n, density, alpha, shear_rate: a, initial_temperature: t0 }
+}
+
+fn report(name: &str, ok: bool, what: String, failures: &mut u32) {
+    println!("[{}] {name}: {what}", if ok { "ok" } else { "FAIL" });
+    if !ok {
+        *failures += 1;
+    }
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let scale: f64 = if quick { 0.01 } else { 1.0 };
+    let mut fails = 0;
+    let t_s = 0.0707; // near the steady temperature at alpha 0.9 (edmd-bench)
+
+    // 1. 1e8 collisions of the paper's system
+    {
+        let k = (1e8 * scale) as u64;
+        let start = Instant::now();
+        let mut s = System::new(&p(2000, 0.02, 0.9, 6.32e-3, t_s), 1).unwrap();
+        let r = s.advance_collisions(k);
+        let ok = r.is_ok() && s.max_overlap() < 1e-10 && s.current_max_overlap() < 1e-10;
+        report("paper system, long run", ok, format!(
+            "{} collisions at alpha 0.9 in {:.0} s: {:?}, largest overlap at any collision {:e} (< 1e-10), now {:e}, T = {:.5}, strain {:.3}, time {:.4e}",
+            s.collisions(), start.elapsed().as_secs_f64(), r.err(), s.max_overlap(), s.current_max_overlap(),
+            s.moments().temperature(), s.strain(), s.time()), &mut fails);
+    }
+
+    // 2. alpha from 0.3 to 0.99 under shear
+    for alpha in [0.3, 0.5, 0.7, 0.9, 0.99] {
+        let mut s = System::new(&p(2000, 0.02, alpha, 6.32e-3, 0.05), 2).unwrap();
+        let r = s.advance_collisions((2e6 * scale) as u64);
+        let t = s.moments().temperature();
+        let ok = match &r {
+            Ok(()) => s.max_overlap() < 1e-10 && t.is_finite() && t > 0.0,
+            Err(SimError::InelasticCollapse { .. }) => true, // reported, not hung
+            Err(_) => false,
+        };
+        report("alpha range", ok, format!(
+            "alpha {alpha}: {} collisions, result {:?}, T = {t:.5}, max overlap {:e}, density mode x {:.3}",
+            s.collisions(), r.err(), s.max_overlap(), s.homogeneity().density_mode_x), &mut fails);
+    }
+
+    // 3. N from 2 to 1e5
+    for n in [2usize, 3, 10, 100, 10_000, 100_000] {
+        let mut s = System::new(&p(n, 0.02, 0.9, 6.32e-3, t_s), 3).unwrap();
+        let k = ((20.0 * scale).max(1.0) * n as f64 / 2.0).max(50.0) as u64;
+        let r = if n <= 3 { s.advance_to(1e5 * scale.max(0.1)) } else { s.advance_collisions(k) };
+        let ok = r.is_ok() && s.max_overlap() < 1e-10 && s.current_max_overlap() < 1e-10;
+        report("system size", ok, format!(
+            "N = {n}: {} collisions, time {:.3e}, cells {:?}, {:?}, max overlap {:e}",
+            s.collisions(), s.time(), s.cells(), r.err(), s.max_overlap()), &mut fails);
+    }
+
+    // 4. packing fractions up to 0.5
+    for phi in [0.05, 0.2, 0.35, 0.5] {
+        let n_dens = 4.0 * phi / std::f64::consts::PI;
+        let mut s = System::new(&p(1000, n_dens, 0.95, 0.1, 1.0), 4).unwrap();
+        let r = s.advance_collisions((1e6 * scale) as u64);
+        let ok = match &r {
+            Ok(()) => s.max_overlap() < 1e-10 && s.current_max_overlap() < 1e-10,
+            Err(SimError::InelasticCollapse { .. }) => true,
+            Err(_) => false,
+        };
+        report("packing fraction", ok, format!(
+            "phi {phi}: {} collisions, {:?}, T = {:.4}, max overlap {:e}, now {:e}",
+            s.collisions(), r.err(), s.moments().temperature(), s.max_overlap(), s.current_max_overlap()), &mut fails);
+    }
+
+    // 5. long simulated times: rebasing keeps precision
+    {
+        let mut s = System::new(&p(20, 0.001, 1.0, 0.0, 1.0), 5).unwrap();
+        let (_, e0) = s.momentum_energy();
+        let t_end = 3e8 * scale;
+        s.advance_to(t_end).unwrap();
+        let (m, e1) = s.momentum_energy();
+        let de = (e1 / e0 - 1.0).abs();
+        let ok = de < 1e-10 && s.max_overlap() < 1e-10 && (s.time() - t_end).abs() <= 1e-6 * t_end;
+        report("long time, elastic", ok, format!(
+            "t = {:.3e} (clock rebased; local clock < 20 collisions/particle), {} collisions, |dE/E| = {de:e} (< 1e-10), P = {m:?}, max overlap {:e}",
+            s.time(), s.collisions(), s.max_overlap()), &mut fails);
+    }
+    {
+        // strain a t ~ 1e5: the Lees-Edwards offset a L t would lose ~1e-11 of
+        // its digits without the modulo; here only the strain in [-1/2, 1/2] is kept
+        let a = 0.01;
+        let mut s = System::new(&p(50, 0.005, 0.9, a, 0.5), 6).unwrap();
+        let t_end = 1e7 * scale;
+        s.advance_to(t_end).unwrap();
+        let expected_strain = {
+            let g = a * t_end;
+            g - g.round()
+        };
+        let ok = s.max_overlap() < 1e-10 && (s.strain() - expected_strain).abs() < 1e-6;
+        report("long time, sheared", ok, format!(
+            "t = {:.3e}, total strain {:.3e}, strain now {:.9} vs (a t mod 1) {:.9}, {} collisions, T = {:.4}, max overlap {:e}",
+            s.time(), a * t_end, s.strain(), expected_strain, s.collisions(), s.moments().temperature(), s.max_overlap()), &mut fails);
+    }
+
+    println!("edmd-stress: {fails} failure(s)");
+    if fails > 0 {
+        std::process::exit(1);
+    }
+}
