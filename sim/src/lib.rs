@@ -22,7 +22,7 @@ pub use params::{Engine, RunSpec, SampleEvery, SystemParams};
 
 /// Version of the engines' numerical behaviour. Bump it whenever a change can
 /// alter any simulated number: it is part of the pipeline's run-cache key.
-pub const ENGINE_VERSION: u32 = 1;
+pub const ENGINE_VERSION: u32 = 2;
 
 /// Runs one trajectory with the engine named in `spec`.
 ///

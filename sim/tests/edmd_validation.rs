@@ -96,8 +96,9 @@ fn shear_energy_balance_checks_lees_edwards() {
     println!("energy balance: dE = {:.6}, -a(kin+coll) = {predicted:.6} (kin {:.6}, coll {:.6}), rel. residual {:.2e}",
         e1 - e0, -a * kin, -a * coll, ((e1 - e0) - predicted).abs() / (e1 - e0).abs());
     assert!(((e1 - e0) - predicted).abs() < 0.01 * (e1 - e0).abs());
-    // the collisional part matters here: without it the balance fails
-    assert!((-a * coll).abs() > 0.1 * (e1 - e0).abs());
+    // the collisional part matters here (~10% of dE at n = 0.1): without it
+    // the balance fails by far more than the 1% tolerance above
+    assert!(((e1 - e0) + a * kin).abs() > 0.05 * (e1 - e0).abs());
 }
 
 /// Test 4 lives in edmd_steady.rs.

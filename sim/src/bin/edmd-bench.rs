@@ -5,7 +5,16 @@
 //! `edmd-bench [--alpha 0.9] [--n 2000] [--collisions-per-particle 200]
 //!  [--density 0.02] [--shear-rate 6.32e-3] [--cell-width 5] [--queue calendar|tree]
 //!  [--warmup 50] [--seed 1] [--scan]`
-//! The last line is one JSON object (with `--scan`, one JSON line per N).
+//! The last line is one JSON object (with `--scan`, one JSON line per N);
+//! `fingerprint` hashes the bits of the final state, so two builds follow the
+//! same trajectory bit for bit iff their fingerprints agree.
+//!
+//! Wall time on a shared machine is noisy; instruction counts are not:
+//! `valgrind --tool=callgrind edmd-bench --warmup 2 --collisions-per-particle C`
+//! for two values of C, and the difference of the totals (Ir) divided by the
+//! difference of the collision counts is the cost per collision with set-up
+//! and warm-up cancelled (use a span of whole strain-remap periods, about
+//! 3.2 collisions per particle at the paper's parameters).
 
 use sim::SystemParams;
 use sim::edmd::queue::{CalendarQueue, EventQueue, TournamentTree};
@@ -80,18 +89,58 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<String, sim::S
     let (c0, e0, s0) = (sys.collisions(), sys.events(), sys.stale_events());
     let k = (cpp * n as f64 / 2.0) as u64;
     let start = Instant::now();
+    let cpu0 = thread_cpu_seconds();
     sys.advance_collisions(k)?;
     let secs = start.elapsed().as_secs_f64();
+    let cpu = match (cpu0, thread_cpu_seconds()) {
+        (Some(a), Some(b)) => b - a,
+        _ => f64::NAN,
+    };
     let coll = sys.collisions() - c0;
     let ev = sys.events() - e0;
     let m = sys.moments();
     let (nx, ny) = sys.cells();
+    let fp = fingerprint(&sys);
     Ok(format!(
-        "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e}}}",
+        "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"cpu_seconds\":{},\"collisions_per_cpu_second\":{},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e},\"fingerprint\":\"{fp:016x}\"}}",
         a.alpha, a.density, a.shear, a.queue, sys.box_side() / nx as f64, sys.stale_events() - s0,
-        ev as f64 / coll as f64, secs, coll as f64 / secs, secs * 1e9 / coll as f64, m.temperature(), t_s,
+        ev as f64 / coll as f64, secs, coll as f64 / secs, secs * 1e9 / coll as f64, json_num(cpu), json_num(coll as f64 / cpu), m.temperature(), t_s,
         sys.max_overlap()
     ))
+}
+
+/// CPU time of this thread (user + system) from /proc, 10 ms resolution:
+/// on a loaded shared machine it is a steadier measure than wall time.
+fn thread_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/stat").ok()?;
+    // fields after the parenthesised command name; utime, stime are 14, 15
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0) // USER_HZ is 100 on Linux
+}
+
+fn json_num(x: f64) -> String {
+    if x.is_finite() { format!("{x:.4}") } else { "null".into() }
+}
+
+/// FNV-1a hash of the bits of the final state, time and collision count:
+/// equal fingerprints mean bitwise-identical trajectories.
+fn fingerprint<Q: EventQueue>(sys: &System<Q>) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut eat = |x: u64| {
+        for b in x.to_le_bytes() {
+            h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+    };
+    for (xi, eta, vx, vy) in sys.state() {
+        for v in [xi, eta, vx, vy] {
+            eat(v.to_bits());
+        }
+    }
+    eat(sys.time().to_bits());
+    eat(sys.collisions());
+    h
 }
 
 fn main() {

@@ -91,20 +91,31 @@ fn main() {
             s.time(), s.collisions(), s.max_overlap()), &mut fails);
     }
     {
-        // strain a t ~ 1e5: the Lees-Edwards offset a L t would lose ~1e-11 of
-        // its digits without the modulo; here only the strain in [-1/2, 1/2] is kept
+        // total strain a t ~ 1e5 (1e3 with --quick), ending at a non-integer
+        // strain (at an integer one the strain is 0 whatever the remap count
+        // and the Lees-Edwards offset vanishes, so little would be checked):
+        // the strain kept in [-1/2, 1/2] must equal a t mod 1 for the total
+        // time, and the sliding geometry at that strain must hold no overlap
         let a = 0.01;
         let mut s = System::new(&p(50, 0.005, 0.9, a, 0.5), 6).unwrap();
-        let t_end = 1e7 * scale;
+        let total_strain = (1e5 * scale).round() + 0.318_309_886;
+        let t_end = total_strain / a;
         s.advance_to(t_end).unwrap();
-        let expected_strain = {
-            let g = a * t_end;
-            g - g.round()
-        };
-        let ok = s.max_overlap() < 1e-10 && (s.strain() - expected_strain).abs() < 1e-6;
+        let g = a * s.time();
+        let expected_strain = g - g.round();
+        let dev = (s.strain() - expected_strain).abs();
+        let overlap = s.current_max_overlap();
+        let t = s.moments().temperature();
+        let ok = s.max_overlap() < 1e-10
+            && overlap < 1e-10
+            && dev < 1e-6
+            && (expected_strain - 0.318_309_886).abs() < 1e-6
+            && (s.time() - t_end).abs() <= 1e-9 * t_end
+            && t.is_finite()
+            && t > 0.0;
         report("long time, sheared", ok, format!(
-            "t = {:.3e}, total strain {:.3e}, strain now {:.9} vs (a t mod 1) {:.9}, {} collisions, T = {:.4}, max overlap {:e}",
-            s.time(), a * t_end, s.strain(), expected_strain, s.collisions(), s.moments().temperature(), s.max_overlap()), &mut fails);
+            "t = {:.6e}, total strain {:.6}, strain now {:.12} vs (a t mod 1) {:.12} (|diff| {dev:.1e} < 1e-6), {} collisions, T = {t:.4}, max overlap at collisions {:e}, now at strain {:.3} {overlap:e}",
+            s.time(), g, s.strain(), expected_strain, s.collisions(), s.max_overlap(), s.strain()), &mut fails);
     }
 
     println!("edmd-stress: {fails} failure(s)");

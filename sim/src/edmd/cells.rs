@@ -12,6 +12,18 @@ pub const MIN_CELL_XI: f64 = 1.118_033_988_749_895;
 
 const NIL: u32 = u32::MAX;
 
+/// A disk's place in its cell's doubly linked list, with the cell's column
+/// and row, in one 16-byte record (one cache line touched per list update).
+#[derive(Debug, Clone, Copy)]
+struct Link {
+    next: u32,
+    prev: u32,
+    cx: u32,
+    cy: u32,
+}
+
+const UNLINKED: Link = Link { next: NIL, prev: NIL, cx: 0, cy: 0 };
+
 #[derive(Debug, Clone)]
 pub struct CellGrid {
     pub nx: usize,
@@ -19,10 +31,7 @@ pub struct CellGrid {
     pub wx: f64,
     pub wy: f64,
     head: Vec<u32>,
-    next: Vec<u32>,
-    prev: Vec<u32>,
-    cell: Vec<u32>,
-    cxy: Vec<[u32; 2]>,
+    link: Vec<Link>,
 }
 
 impl CellGrid {
@@ -42,10 +51,7 @@ impl CellGrid {
             wx: l / nx as f64,
             wy: l / ny as f64,
             head: vec![NIL; nx * ny],
-            next: vec![NIL; n],
-            prev: vec![NIL; n],
-            cell: vec![NIL; n],
-            cxy: vec![[0, 0]; n],
+            link: vec![UNLINKED; n],
         })
     }
 
@@ -68,34 +74,26 @@ impl CellGrid {
 
     #[inline]
     pub fn cell_of(&self, i: usize) -> usize {
-        self.cell[i] as usize
+        let k = &self.link[i];
+        k.cy as usize * self.nx + k.cx as usize
     }
 
     /// Column and row of particle i's cell.
     #[inline]
     pub fn coords_of(&self, i: usize) -> (usize, usize) {
-        let c = self.cxy[i];
-        (c[0] as usize, c[1] as usize)
+        let k = &self.link[i];
+        (k.cx as usize, k.cy as usize)
     }
 
     pub fn clear(&mut self) {
         self.head.fill(NIL);
-        self.next.fill(NIL);
-        self.prev.fill(NIL);
-        self.cell.fill(NIL);
+        self.link.fill(UNLINKED);
     }
 
     #[inline]
     pub fn insert(&mut self, i: usize, c: usize) {
-        let h = self.head[c];
-        self.next[i] = h;
-        self.prev[i] = NIL;
-        if h != NIL {
-            self.prev[h as usize] = i as u32;
-        }
-        self.head[c] = i as u32;
-        self.cell[i] = c as u32;
-        self.cxy[i] = [(c % self.nx) as u32, (c / self.nx) as u32];
+        let (cx, cy) = self.coords(c);
+        self.insert_at(i, cx, cy);
     }
 
     /// Inserts i into the cell at column cx, row cy (no division).
@@ -103,27 +101,37 @@ impl CellGrid {
     pub fn insert_at(&mut self, i: usize, cx: usize, cy: usize) {
         let c = cy * self.nx + cx;
         let h = self.head[c];
-        self.next[i] = h;
-        self.prev[i] = NIL;
+        self.link[i] = Link { next: h, prev: NIL, cx: cx as u32, cy: cy as u32 };
         if h != NIL {
-            self.prev[h as usize] = i as u32;
+            self.link[h as usize].prev = i as u32;
         }
         self.head[c] = i as u32;
-        self.cell[i] = c as u32;
-        self.cxy[i] = [cx as u32, cy as u32];
     }
 
     #[inline]
     pub fn remove(&mut self, i: usize) {
-        let (p, n) = (self.prev[i], self.next[i]);
+        let Link { next: n, prev: p, .. } = self.link[i];
         if p != NIL {
-            self.next[p as usize] = n;
+            self.link[p as usize].next = n;
         } else {
-            self.head[self.cell[i] as usize] = n;
+            let c = self.cell_of(i);
+            self.head[c] = n;
         }
         if n != NIL {
-            self.prev[n as usize] = p;
+            self.link[n as usize].prev = p;
         }
+    }
+
+    /// First particle of cell c (u32::MAX if empty), for hand-written loops.
+    #[inline]
+    pub fn head(&self, c: usize) -> u32 {
+        self.head[c]
+    }
+
+    /// The particle after k in its cell (u32::MAX at the end).
+    #[inline]
+    pub fn next(&self, k: usize) -> u32 {
+        self.link[k].next
     }
 
     /// Calls `f` for every particle in cell `c`.
@@ -132,7 +140,7 @@ impl CellGrid {
         let mut k = self.head[c];
         while k != NIL {
             f(k as usize);
-            k = self.next[k as usize];
+            k = self.link[k as usize].next;
         }
     }
 

@@ -2,10 +2,16 @@
 //! collision and its next cell crossing), stale pair events detected through
 //! per-particle collision counters, and periodic rebuilds that remap the
 //! strain and rebase the clock.
+//!
+//! Cost per collision (N = 2000, n = 0.02): about 9 cell crossings, each
+//! testing the ~1.5 disks of the three newly adjacent cells and recomputing
+//! one exit time; two full 3x3 predictions (~9 pair tests); queue updates;
+//! and one full re-prediction of every disk per unit strain (each pair tested
+//! once, see `predict_all`). No allocation happens in the event loop.
 
 use super::cells::CellGrid;
 use super::collision::{collision_impulse, contact_time};
-use super::geometry::{exit_time, wrap, Particle, ShearFrame};
+use super::geometry::{exit_time, exit_time_linear, wrap, Particle, ShearFrame};
 use super::init;
 use super::queue::{CalendarQueue, EventQueue};
 use crate::{Homogeneity, MomentSums, SimError, SystemParams};
@@ -39,18 +45,41 @@ impl Default for Config {
 pub const RAPID_COUNT: u32 = 20;
 pub const RAPID_DT: f64 = 1e-6;
 
+/// What particle i has scheduled. The exit times through the walls of its
+/// cell are kept per axis: a crossing along one axis leaves the exit along
+/// the other unchanged (same path, same walls), so only one is recomputed.
 #[derive(Debug, Clone, Copy)]
 struct Pending {
     coll_t: f64,
     partner: u32,
     partner_count: u32,
-    cross_t: f64,
-    /// +-1: along xi, +-2: along eta.
-    cross_dir: i8,
+    /// Exit times through the xi and the eta walls (local clock).
+    exit: [f64; 2],
+    /// Side of each exit: +1 upper wall, -1 lower wall.
+    side: [i8; 2],
 }
 
-const NONE: Pending =
-    Pending { coll_t: f64::INFINITY, partner: u32::MAX, partner_count: 0, cross_t: f64::INFINITY, cross_dir: 0 };
+impl Pending {
+    /// The next cell crossing: time and direction (+-1 along xi, +-2 along eta).
+    #[inline]
+    fn crossing(&self) -> (f64, i8) {
+        if self.exit[0] <= self.exit[1] { (self.exit[0], self.side[0]) } else { (self.exit[1], 2 * self.side[1]) }
+    }
+
+    #[inline]
+    fn time(&self) -> f64 {
+        let t = if self.exit[0] <= self.exit[1] { self.exit[0] } else { self.exit[1] };
+        if self.coll_t <= t { self.coll_t } else { t }
+    }
+}
+
+const NONE: Pending = Pending {
+    coll_t: f64::INFINITY,
+    partner: u32::MAX,
+    partner_count: 0,
+    exit: [f64::INFINITY; 2],
+    side: [1; 2],
+};
 
 /// What one call of [`System::step`] did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -91,6 +120,8 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     events_at_rebuild: u64,
     events_since_collision: u64,
     last_event_time: f64,
+    /// Scratch for the event times at a rebuild (no allocation per rebuild).
+    times: Vec<f64>,
 }
 
 impl System<CalendarQueue> {
@@ -153,6 +184,7 @@ impl<Q: EventQueue> System<Q> {
             events_at_rebuild: 0,
             events_since_collision: 0,
             last_event_time: 0.0,
+            times: vec![0.0; n],
         };
         s.rebuild(false);
         Ok(s)
@@ -278,7 +310,8 @@ impl<Q: EventQueue> System<Q> {
     /// Scheduled (collision time, partner, crossing time, direction) of i, local clock.
     pub fn pending(&self, i: usize) -> (f64, u32, f64, i8) {
         let p = &self.pend[i];
-        (p.coll_t, p.partner, p.cross_t, p.cross_dir)
+        let (cross_t, cross_dir) = p.crossing();
+        (p.coll_t, p.partner, cross_t, cross_dir)
     }
 
     /// True when no event can ever happen again.
@@ -299,12 +332,17 @@ impl<Q: EventQueue> System<Q> {
         }
         self.now = t;
         let pe = self.pend[i];
-        if pe.coll_t <= pe.cross_t {
+        let (cross_t, cross_dir) = pe.crossing();
+        if pe.coll_t <= cross_t {
             let j = pe.partner as usize;
             if self.count[j] != pe.partner_count {
+                // i's path and cell are unchanged: only its collisions are re-predicted
                 self.stale += 1;
                 self.p[i] = self.frame.stream(&self.p[i], t);
-                let next = self.predict(i);
+                let (best, partner, pc) = self.scan_stencil(i);
+                let pe = &mut self.pend[i];
+                (pe.coll_t, pe.partner, pe.partner_count) = (best, partner, pc);
+                let next = pe.time();
                 self.queue.set(i, next);
                 return Ok(Event::Stale);
             }
@@ -332,7 +370,7 @@ impl<Q: EventQueue> System<Q> {
                     )));
                 }
             }
-            self.cross(i, pe.cross_dir);
+            self.cross(i, cross_dir);
             Ok(Event::CellCrossing)
         }
     }
@@ -376,47 +414,81 @@ impl<Q: EventQueue> System<Q> {
         }
     }
 
-    /// Contact time (absolute, local clock) of i, already at `now`, with j.
+    /// Earliest collision of i (already at `now`) over the 3x3 block:
+    /// (time, partner, partner's collision count).
     #[inline]
-    fn pair_time(&self, pi: &Particle, j: usize, gamma: f64) -> f64 {
-        let pj = self.frame.stream(&self.p[j], self.now);
-        let (r, g) = self.frame.relative(pi, &pj, gamma);
-        self.now + contact_time(r, g)
+    fn scan_stencil(&self, i: usize) -> (f64, u32, u32) {
+        let pi = self.p[i];
+        let g = &self.grid;
+        let (cx, cy) = g.coords_of(i);
+        let cols = CellGrid::around(cx, g.nx);
+        let rows = CellGrid::around(cy, g.ny).map(|r| r * g.nx);
+        let cells = [
+            rows[0] + cols[0], rows[0] + cols[1], rows[0] + cols[2],
+            rows[1] + cols[0], rows[1] + cols[1], rows[1] + cols[2],
+            rows[2] + cols[0], rows[2] + cols[1], rows[2] + cols[2],
+        ];
+        let (best, partner) = self.scan_cells(i, &pi, cells, (f64::INFINITY, u32::MAX));
+        let pc = if partner != u32::MAX { self.count[partner as usize] } else { 0 };
+        (best, partner, pc)
+    }
+
+    /// Earliest collision of i (at `now`, state `pi`) with the disks of
+    /// `cells`, starting from `best` = (time, partner).
+    #[inline(always)]
+    fn scan_cells<const K: usize>(&self, i: usize, pi: &Particle, cells: [usize; K], best: (f64, u32)) -> (f64, u32) {
+        const NIL: u32 = u32::MAX;
+        let gamma = self.frame.gamma(self.now);
+        let (mut bt, mut partner) = best;
+        for c in cells {
+            let mut j = self.grid.head(c);
+            while j != NIL {
+                let ju = j as usize;
+                if ju != i {
+                    let t = pair_time(&self.frame, self.now, pi, &self.p[ju], gamma);
+                    if t < bt {
+                        bt = t;
+                        partner = j;
+                    }
+                }
+                j = self.grid.next(ju);
+            }
+        }
+        (bt, partner)
     }
 
     /// Full prediction for i (already streamed to `now`): earliest collision
     /// over the 3x3 block and next cell crossing. Returns the event time.
     fn predict(&mut self, i: usize) -> f64 {
-        let pi = self.p[i];
-        let gamma = self.frame.gamma(self.now);
-        let mut best = f64::INFINITY;
-        let mut partner = u32::MAX;
-        self.for_neighbours(i, |j| {
-            if j != i {
-                let t = self.pair_time(&pi, j, gamma);
-                if t < best {
-                    best = t;
-                    partner = j as u32;
-                }
-            }
-        });
-        let pc = if partner != u32::MAX { self.count[partner as usize] } else { 0 };
-        let (cross_t, cross_dir) = self.crossing(i);
-        self.pend[i] = Pending { coll_t: best, partner, partner_count: pc, cross_t, cross_dir };
-        best.min(cross_t)
+        let (best, partner, pc) = self.scan_stencil(i);
+        let (tx, sx) = self.exit_xi(i);
+        let (ty, sy) = self.exit_eta(i);
+        let pe = Pending { coll_t: best, partner, partner_count: pc, exit: [tx, ty], side: [sx, sy] };
+        self.pend[i] = pe;
+        pe.time()
     }
 
-    /// Next crossing of the walls of i's cell (i at `now`).
+    /// Next exit of i (at `now`) through the xi walls of its cell: the path
+    /// xi(tau) = xi + B tau - a v_y tau^2 is a parabola (see `ShearFrame::stream`).
     #[inline]
-    fn crossing(&self, i: usize) -> (f64, i8) {
+    fn exit_xi(&self, i: usize) -> (f64, i8) {
         let q = &self.p[i];
         let g = &self.grid;
-        let (cx, cy) = g.coords_of(i);
+        let (cx, _) = g.coords_of(i);
         let b = q.vx - self.frame.gamma(self.now) * q.vy;
         let (tx, sx) =
             exit_time(q.xi, b, self.frame.a * q.vy, cx as f64 * g.wx, (cx + 1) as f64 * g.wx);
-        let (ty, sy) = exit_time(q.eta, q.vy, 0.0, cy as f64 * g.wy, (cy + 1) as f64 * g.wy);
-        if tx <= ty { (self.now + tx, sx) } else { (self.now + ty, 2 * sy) }
+        (self.now + tx, sx)
+    }
+
+    /// Next exit of i (at `now`) through the eta walls: a straight line.
+    #[inline]
+    fn exit_eta(&self, i: usize) -> (f64, i8) {
+        let q = &self.p[i];
+        let g = &self.grid;
+        let (_, cy) = g.coords_of(i);
+        let (ty, sy) = exit_time_linear(q.eta, q.vy, cy as f64 * g.wy, (cy + 1) as f64 * g.wy);
+        (self.now + ty, sy)
     }
 
     fn collide(&mut self, i: usize, j: usize) -> Result<(), SimError> {
@@ -507,44 +579,96 @@ impl<Q: EventQueue> System<Q> {
         self.p[i] = q;
         self.grid.remove(i);
         self.grid.insert_at(i, cx, cy);
-        let pe = self.pend[i];
+        let mut pe = self.pend[i];
+        if dir == 1 || dir == -1 {
+            (pe.exit[0], pe.side[0]) = self.exit_xi(i);
+        } else {
+            (pe.exit[1], pe.side[1]) = self.exit_eta(i);
+        }
         if pe.coll_t.is_finite() && self.count[pe.partner as usize] != pe.partner_count {
-            let t = self.predict(i);
-            self.queue.set(i, t);
+            (pe.coll_t, pe.partner, pe.partner_count) = self.scan_stencil(i);
+            self.pend[i] = pe;
+            self.queue.set(i, pe.time());
             return;
         }
-        let gamma = self.frame.gamma(self.now);
-        let (mut best, mut partner, mut pc) = (pe.coll_t, pe.partner, pe.partner_count);
-        let g = &self.grid;
-        let mut scan = |cell: usize| {
-            g.for_each_in(cell, |j| {
-                if j != i {
-                    let t = self.pair_time(&q, j, gamma);
-                    if t < best {
-                        best = t;
-                        partner = j as u32;
-                        pc = self.count[j];
-                    }
-                }
-            })
-        };
-        match dir {
+        let new_cells = match dir {
             1 | -1 => {
                 let col = CellGrid::shift(cx, dir as isize, nx);
-                for row in CellGrid::around(cy, ny) {
-                    scan(row * nx + col);
-                }
+                CellGrid::around(cy, ny).map(|row| row * nx + col)
             }
             _ => {
                 let base = CellGrid::shift(cy, (dir / 2) as isize, ny) * nx;
-                for col in CellGrid::around(cx, nx) {
-                    scan(base + col);
+                CellGrid::around(cx, nx).map(|col| base + col)
+            }
+        };
+        let (best, partner) = self.scan_cells(i, &q, new_cells, (pe.coll_t, pe.partner));
+        // (an old partner still valid has partner_count = count[partner])
+        (pe.coll_t, pe.partner) = (best, partner);
+        if partner != u32::MAX {
+            pe.partner_count = self.count[partner as usize];
+        }
+        self.pend[i] = pe;
+        self.queue.set(i, pe.time());
+    }
+
+    /// Predicts every disk's next event (all at `now`) into `pend` and
+    /// `times`, testing each pair of the 3x3 blocks once: the cell, then the
+    /// forward half of its neighbours (E, NW, N, NE), which with >= 4 cells
+    /// per side are distinct and cover each neighbouring pair of cells once.
+    /// The contact time is symmetric (exactly: r, g -> -r, -g), so this equals
+    /// a per-disk prediction up to the order in which equal times are met.
+    fn predict_all(&mut self) {
+        const NIL: u32 = u32::MAX;
+        let gamma = self.frame.gamma(self.now);
+        let (nx, ny) = (self.grid.nx, self.grid.ny);
+        self.pend.fill(NONE);
+        let (frame, now, p, grid, pend) = (&self.frame, self.now, &self.p, &self.grid, &mut self.pend);
+        let mut test = |i: usize, j: usize| {
+            let t = pair_time(frame, now, &p[i], &p[j], gamma);
+            if t < pend[i].coll_t {
+                pend[i].coll_t = t;
+                pend[i].partner = j as u32;
+            }
+            if t < pend[j].coll_t {
+                pend[j].coll_t = t;
+                pend[j].partner = i as u32;
+            }
+        };
+        for cy in 0..ny {
+            let up = if cy + 1 == ny { 0 } else { cy + 1 };
+            for cx in 0..nx {
+                let [left, _, right] = CellGrid::around(cx, nx);
+                let forward = [cy * nx + right, up * nx + left, up * nx + cx, up * nx + right];
+                let mut i = grid.head(cy * nx + cx);
+                while i != NIL {
+                    let iu = i as usize;
+                    let mut j = grid.next(iu);
+                    while j != NIL {
+                        test(iu, j as usize);
+                        j = grid.next(j as usize);
+                    }
+                    for c in forward {
+                        let mut j = grid.head(c);
+                        while j != NIL {
+                            test(iu, j as usize);
+                            j = grid.next(j as usize);
+                        }
+                    }
+                    i = grid.next(iu);
                 }
             }
         }
-        let (cross_t, cross_dir) = self.crossing(i);
-        self.pend[i] = Pending { coll_t: best, partner, partner_count: pc, cross_t, cross_dir };
-        self.queue.set(i, best.min(cross_t));
+        for i in 0..self.p.len() {
+            let partner = self.pend[i].partner;
+            if partner != u32::MAX {
+                self.pend[i].partner_count = self.count[partner as usize];
+            }
+            let (tx, sx) = self.exit_xi(i);
+            let (ty, sy) = self.exit_eta(i);
+            let pe = &mut self.pend[i];
+            (pe.exit, pe.side) = ([tx, ty], [sx, sy]);
+            self.times[i] = pe.time();
+        }
     }
 
     /// Streams every disk to `now`, optionally remaps the strain by one unit,
@@ -574,11 +698,20 @@ impl<Q: EventQueue> System<Q> {
             let c = self.grid.locate(self.p[i].xi, self.p[i].eta);
             self.grid.insert(i, c);
         }
-        let times: Vec<f64> = (0..self.p.len()).map(|i| self.predict(i)).collect();
-        self.queue.rebuild(&times, 0.0, rate);
+        self.predict_all();
+        self.queue.rebuild(&self.times, 0.0, rate);
         self.next_remap =
             if a != 0.0 { (0.5 * a.signum() - self.frame.gamma0) / a } else { f64::INFINITY };
         self.collisions_at_rebuild = self.collisions;
         self.events_at_rebuild = self.events;
     }
+}
+
+/// Contact time (absolute, local clock `now`) of `pi`, already at `now`, with
+/// `pj` streamed there.
+#[inline(always)]
+fn pair_time(frame: &ShearFrame, now: f64, pi: &Particle, pj: &Particle, gamma: f64) -> f64 {
+    let pj = frame.stream(pj, now);
+    let (r, g) = frame.relative(pi, &pj, gamma);
+    now + contact_time(r, g)
 }

@@ -133,6 +133,20 @@ pub fn exit_time(p0: f64, b: f64, a: f64, lo: f64, hi: f64) -> (f64, i8) {
     if up <= down { (up, 1) } else { (down, -1) }
 }
 
+/// [`exit_time`] without acceleration: p(tau) = p0 + b tau. Equal to
+/// `exit_time(p0, b, 0.0, lo, hi)` in floating point, not just in exact
+/// arithmetic: sqrt(b^2) = |b| exactly in IEEE arithmetic (b^2 normal).
+#[inline]
+pub fn exit_time_linear(p0: f64, b: f64, lo: f64, hi: f64) -> (f64, i8) {
+    if b > 0.0 {
+        ((hi - p0).max(0.0) / b, 1)
+    } else if b < 0.0 {
+        ((p0 - lo).max(0.0) / -b, -1)
+    } else {
+        (f64::INFINITY, 1)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -171,6 +185,26 @@ mod tests {
             } else {
                 assert!(t > 200.0, "{p0} {b} {a}: {t}");
             }
+        }
+    }
+
+    #[test]
+    fn linear_exit_is_the_zero_acceleration_case_bit_for_bit() {
+        let mut state = 99u64;
+        let mut rnd = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for k in 0..100_000 {
+            let p0 = rnd() * 1.2 - 0.1;
+            let b = if k % 101 == 0 { 0.0 } else { (rnd() - 0.5) * 10f64.powi((rnd() * 8.0) as i32 - 4) };
+            let full = exit_time(p0, b, 0.0, 0.0, 1.0);
+            let lin = exit_time_linear(p0, b, 0.0, 1.0);
+            // equal as numbers (the full form gives -0 for a disk already on the wall)
+            assert!(full.0 == lin.0 || (full.0.is_infinite() && lin.0.is_infinite()), "{p0} {b}");
+            assert_eq!(full.1, lin.1);
         }
     }
 

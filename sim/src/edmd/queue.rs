@@ -20,13 +20,25 @@ pub trait EventQueue {
 
 const NIL: u32 = u32::MAX;
 
+/// Mean number of due events per calendar bucket (bucket width = this / event rate).
+pub const BUCKET_EVENTS: f64 = 2.0;
+
+/// One particle's entry: its time, its bucket key (i64::MAX when not
+/// queued) and its links in the bucket, together in 24 bytes.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    time: f64,
+    key: i64,
+    next: u32,
+    prev: u32,
+}
+
+const UNQUEUED: Node = Node { time: f64::INFINITY, key: i64::MAX, next: NIL, prev: NIL };
+
 /// Calendar queue with unsorted doubly-linked buckets.
 #[derive(Debug, Clone)]
 pub struct CalendarQueue {
-    time: Vec<f64>,
-    key: Vec<i64>,
-    next: Vec<u32>,
-    prev: Vec<u32>,
+    node: Vec<Node>,
     head: Vec<u32>,
     mask: usize,
     inv_width: f64,
@@ -37,39 +49,34 @@ pub struct CalendarQueue {
 impl CalendarQueue {
     #[inline]
     fn unlink(&mut self, i: usize) {
-        if self.key[i] == i64::MAX {
+        let Node { key, next: n, prev: p, .. } = self.node[i];
+        if key == i64::MAX {
             return;
         }
-        let (p, n) = (self.prev[i], self.next[i]);
         if p != NIL {
-            self.next[p as usize] = n;
+            self.node[p as usize].next = n;
         } else {
-            let b = (self.key[i] as usize) & self.mask;
-            self.head[b] = n;
+            self.head[(key as usize) & self.mask] = n;
         }
         if n != NIL {
-            self.prev[n as usize] = p;
+            self.node[n as usize].prev = p;
         }
-        self.key[i] = i64::MAX;
         self.finite -= 1;
     }
 
     #[inline]
     fn link(&mut self, i: usize, t: f64) {
-        self.time[i] = t;
         if !t.is_finite() {
-            self.key[i] = i64::MAX;
+            self.node[i] = Node { time: t, ..UNQUEUED };
             return;
         }
         // times are >= 0 on the rebased clock, so truncation is the floor
         let k = ((t * self.inv_width) as i64).max(self.cur);
-        self.key[i] = k;
         let b = (k as usize) & self.mask;
         let h = self.head[b];
-        self.next[i] = h;
-        self.prev[i] = NIL;
+        self.node[i] = Node { time: t, key: k, next: h, prev: NIL };
         if h != NIL {
-            self.prev[h as usize] = i as u32;
+            self.node[h as usize].prev = i as u32;
         }
         self.head[b] = i as u32;
         self.finite += 1;
@@ -80,10 +87,7 @@ impl EventQueue for CalendarQueue {
     fn with_capacity(n: usize) -> Self {
         let nb = (2 * n).next_power_of_two().max(16);
         Self {
-            time: vec![f64::INFINITY; n],
-            key: vec![i64::MAX; n],
-            next: vec![NIL; n],
-            prev: vec![NIL; n],
+            node: vec![UNQUEUED; n],
             head: vec![NIL; nb],
             mask: nb - 1,
             inv_width: 1.0,
@@ -103,11 +107,11 @@ impl EventQueue for CalendarQueue {
                 .fold((0.0, 0usize), |(s, c), t| (s + (t - now).max(0.0), c + 1));
             if c == 0 || s <= 0.0 { 1.0 } else { (c * c) as f64 / s }
         };
-        // about two due events per bucket
-        let width = 2.0 / rate;
+        // about BUCKET_EVENTS due events per bucket
+        let width = BUCKET_EVENTS / rate;
         self.inv_width = 1.0 / width;
         self.head.fill(NIL);
-        self.key.fill(i64::MAX);
+        self.node.fill(UNQUEUED);
         self.finite = 0;
         self.cur = (now * self.inv_width) as i64;
         for (i, &t) in times.iter().enumerate() {
@@ -133,12 +137,12 @@ impl EventQueue for CalendarQueue {
             let mut bt = f64::INFINITY;
             let mut k = self.head[b];
             while k != NIL {
-                let ku = k as usize;
-                if self.key[ku] <= self.cur && self.time[ku] < bt {
-                    bt = self.time[ku];
+                let nd = &self.node[k as usize];
+                if nd.key <= self.cur && nd.time < bt {
+                    bt = nd.time;
                     best = k;
                 }
-                k = self.next[ku];
+                k = nd.next;
             }
             if best != NIL {
                 return (best as usize, bt);
@@ -147,11 +151,7 @@ impl EventQueue for CalendarQueue {
             scanned += 1;
             if scanned > self.mask {
                 // a whole year empty: jump straight to the earliest entry
-                let mut kmin = i64::MAX;
-                for (&key, _) in self.key.iter().zip(&self.time) {
-                    kmin = kmin.min(key);
-                }
-                self.cur = kmin;
+                self.cur = self.node.iter().map(|nd| nd.key).min().unwrap_or(i64::MAX);
                 scanned = 0;
             }
         }
