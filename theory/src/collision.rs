@@ -10,7 +10,7 @@
 //! chi(c1)chi(c2) = e^{-(u^2+w^2)/2 - 2G^2}/pi^2 (1 + eps W1 + eps^2 W2).
 
 use crate::quadrature::{gauss_legendre, gauss_normal};
-use std::collections::HashMap;
+use std::collections::BTreeMap as HashMap; // ordered: deterministic summation order
 
 const NV: usize = 7; // u, w, Gx, Gy, cos psi, sin psi, q = (1+alpha)/2
 type Mono = [u8; NV];

@@ -31,12 +31,20 @@ pub trait Field:
     /// (order, leading coefficient): eps-valuation and first non-negligible
     /// coefficient; `(0, x)` for plain numbers. Used for pivots and root branches.
     fn lead(&self) -> (i32, C64);
+    /// True for plain numbers (Newton polishing of roots is then worthwhile).
+    const IS_NUMBER: bool;
+    /// The value for plain numbers, None for series.
+    fn as_number(&self) -> Option<C64>;
     fn scale(&self, x: f64) -> Self {
         self.clone() * Self::from_f(x)
     }
 }
 
 impl Field for C64 {
+    const IS_NUMBER: bool = true;
+    fn as_number(&self) -> Option<C64> {
+        Some(*self)
+    }
     fn from_c(c: C64) -> Self {
         c
     }

@@ -3,7 +3,16 @@
 //! disks in the stationary uniform shear flow (García de Soria, Maynar, Brey).
 //!
 //! PUBLIC API CONTRACT (used by `pipeline`; keep these signatures):
-//! - [`Route`], [`Quantity`], [`Conditions`], [`TheoryError`], [`evaluate`].
+//! - [`Route`], [`Quantity`], [`Conditions`], [`TheoryError`], [`evaluate`],
+//!   [`steady_temperature`], [`time_scale`]; richer: [`Theory`] (build once) and
+//!   [`Prediction`] (B(0), C, moments, eigen-decomposition, Q, B(s) for every pair).
+//!
+//! Modules, in the order of the paper: [`steady`] (Sec. IV C, M), [`modes`]
+//! (eigenvalues, left eigenvectors, xi, Q), [`collision`] (T_ij, App. C),
+//! [`moments`] (`momentos`, BGK), [`correlations`] (`ec:124`, `defB`, `aiajt`),
+//! [`printed`] (the paper's expressions as printed, for comparison only).
+//! [`series`] and [`field`] make the same derivation run on numbers (`exact`)
+//! and on eps-series (`paper`).
 
 use thiserror::Error;
 

@@ -42,8 +42,15 @@ pub fn eigenvalues<F: Field>(m: &Mat4<F>) -> [F; 4] {
     if r.lead().1.im < 0.0 {
         r = -r;
     }
-    let l3 = (-p.clone() - r.clone()).scale(0.5);
-    let l4 = (-p + r).scale(0.5);
+    let mut l3 = (-p.clone() - r.clone()).scale(0.5);
+    if F::IS_NUMBER {
+        // the quadratic formula loses ~1/eps digits near the elastic limit
+        for _ in 0..3 {
+            let (v, d) = f(&l3);
+            l3 = l3 - v / d;
+        }
+    }
+    let l4 = l3.conj();
     [F::from_f(0.0), l2, l3, l4]
 }
 
@@ -51,7 +58,25 @@ pub fn eigenvalues<F: Field>(m: &Mat4<F>) -> [F; 4] {
 /// 3 and 4 give v_3 and v_2 from v_4, column 1 gives v_1, column 2 is the
 /// characteristic equation. Normalisation as in the paper: v_2 with last
 /// component eps^2, v_3 with last component 1, v_4 = v_3^*.
+/// For plain numbers the kinetic pair is taken from a pivoted null-vector
+/// solve instead (back-substitution divides by M_34, M_23 ~ eps and loses
+/// digits near the elastic limit).
 pub fn left_eigenvectors<F: Field>(m: &Mat4<F>, lambda: &[F; 4], eps: &F) -> Mat4<F> {
+    let mut v = left_eigenvectors_backsub(m, lambda, eps);
+    if let Some(l) = lambda[1].as_number() {
+        let mm = nalgebra::Matrix4::from_fn(|i, j| m[i][j].as_number().map_or(f64::NAN, |x| x.re));
+        let e2 = (eps.clone() * eps.clone()).as_number().unwrap_or_default();
+        let v2 = null_vector(&mm, l, 3, e2);
+        let v3 = null_vector(&mm, lambda[2].as_number().unwrap_or_default(), 3, C64::new(1.0, 0.0));
+        v[1] = v2.map(F::from_c);
+        v[2] = v3.map(F::from_c);
+        v[3] = v3.map(|x| F::from_c(x.conj()));
+    }
+    v
+}
+
+/// Left eigenvectors by back-substitution (works on series).
+pub fn left_eigenvectors_backsub<F: Field>(m: &Mat4<F>, lambda: &[F; 4], eps: &F) -> Mat4<F> {
     let o = || F::from_f(0.0);
     let vec_for = |l: &F, v4: F| {
         let v3 = (l.clone() - m[3][3].clone()) * v4.clone() / m[2][3].clone();
@@ -93,7 +118,6 @@ pub fn null_vector(m: &nalgebra::Matrix4<f64>, lambda: C64, norm_idx: usize, nor
     let mut a: [[C64; 4]; 4] =
         std::array::from_fn(|i| std::array::from_fn(|j| C64::new(m[(j, i)], 0.0) - if i == j { lambda } else { C64::new(0.0, 0.0) }));
     let mut perm = [0usize, 1, 2, 3];
-    let mut rank = 0;
     for col_step in 0..4 {
         let mut best = (0.0, 0, 0);
         for r in col_step..4 {
@@ -120,9 +144,7 @@ pub fn null_vector(m: &nalgebra::Matrix4<f64>, lambda: C64, norm_idx: usize, nor
                 a[rr][cc] -= f * t;
             }
         }
-        rank += 1;
     }
-    let _ = rank;
     // the last pivot is ~0: set the permuted last unknown to 1 and back-substitute
     let mut x = [C64::new(0.0, 0.0); 4];
     x[3] = C64::new(1.0, 0.0);

@@ -116,14 +116,20 @@ impl Sub for Series {
 impl Mul for Series {
     type Output = Series;
     fn mul(self, b: Series) -> Series {
-        let n = self.c.len().min(b.c.len());
+        // strip round-off leading terms so the relative precision is not wasted
+        let (a, b) = (self.normalized(), b.normalized());
+        if a.c.is_empty() || b.c.is_empty() {
+            // zero known to O(eps^prec): the product is zero to O(eps^(prec + other order))
+            return Series { val: a.val + b.val, c: vec![] };
+        }
+        let n = a.c.len().min(b.c.len());
         let mut c = vec![C64::new(0.0, 0.0); n];
         for i in 0..n {
             for j in 0..n - i {
-                c[i + j] += self.c[i] * b.c[j];
+                c[i + j] += a.c[i] * b.c[j];
             }
         }
-        Series { val: self.val + b.val, c }
+        Series { val: a.val + b.val, c }
     }
 }
 impl Div for Series {
@@ -131,7 +137,11 @@ impl Div for Series {
     fn div(self, b: Series) -> Series {
         let b = b.normalized();
         assert!(!b.c.is_empty(), "division by a series with no known non-zero term");
-        let n = self.c.len().min(b.c.len());
+        let a = self.normalized();
+        if a.c.is_empty() {
+            return Series { val: a.val - b.val, c: vec![] };
+        }
+        let n = a.c.len().min(b.c.len());
         let mut inv = vec![C64::new(0.0, 0.0); n];
         inv[0] = C64::new(1.0, 0.0) / b.c[0];
         for k in 1..n {
@@ -141,12 +151,16 @@ impl Div for Series {
             }
             inv[k] = -s * inv[0];
         }
-        let a = Series { val: self.val, c: self.c[..n].to_vec() };
+        let a = Series { val: a.val, c: a.c[..n].to_vec() };
         a * Series { val: -b.val, c: inv }
     }
 }
 
 impl Field for Series {
+    const IS_NUMBER: bool = false;
+    fn as_number(&self) -> Option<C64> {
+        None
+    }
     fn from_c(c: C64) -> Self {
         Series::exact(0, &[c])
     }

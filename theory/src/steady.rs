@@ -125,7 +125,7 @@ pub fn normal_solution_slopes(st: &Steady<C64>) -> (f64, f64, f64) {
         let pxy1 = (g * p - r - a * pyy1) / dd;
         (g - 2.0 / d * (p + a * pxy1), pxy1, pyy1)
     };
-    let mut g = 0.0;
+    let mut g: f64 = 0.0;
     for _ in 0..60 {
         let h = 1e-7 * (1.0 + g.abs());
         let (r0, _, _) = f(g);
