@@ -51,7 +51,9 @@
 //! alpha = [0.9]                       # optional subset of the runs' alphas
 //! time_axis = "boltzmann"             # two-time only: "boltzmann" (s = t v_s n sigma)
 //!                                     # or "enskog" (s = chi t v_s n sigma)
-//! homogeneity_threshold = 3.0         # optional, (1, 1000]
+//! homogeneity_threshold = 3.0         # optional, (1, 1000]: a trajectory whose
+//!                                     # homogeneity-mode window mean exceeds this
+//!                                     # multiple of the ensemble median is excluded
 //!
 //! [theory]                            # optional; -> data/theory/<name>.{csv,parquet}
 //! name = "fig1"                       # optional, default: file stem
@@ -88,6 +90,8 @@ mod error;
 pub mod figure;
 pub mod grid;
 pub mod runs;
+#[cfg(test)]
+mod tests;
 
 pub use error::{ConfigError, key_at, parse_toml, parse_toml_str};
 pub use figure::{FigureConfig, ReducedSpec, TheorySpec, TimeAxis};

@@ -54,6 +54,15 @@ pub enum SimulateError {
     Cache(#[from] CacheError),
 }
 
+/// Errors that stop [`execute`] (engine failures do not: see there).
+#[derive(Debug, Error)]
+pub enum ExecuteError {
+    #[error(transparent)]
+    Cache(#[from] CacheError),
+    #[error(transparent)]
+    Table(#[from] crate::table::TableError),
+}
+
 /// One (run, alpha): the engine's spec, its cache key and directory.
 #[derive(Debug, Clone)]
 pub struct Job {
@@ -82,7 +91,7 @@ pub fn job_for(run: &RunDef, alpha: f64, data: &Path) -> Result<Job, SimulateErr
     let t_boltzmann = theory::steady_temperature(alpha, &cond).map_err(terr)?;
     let chi = rate_enhancement(run);
     let t_start = t_boltzmann / (chi * chi);
-    let lambda2 = theory::evaluate(Route::Exact, alpha, Quantity::Lambda2, None, &cond)
+    let lambda2 = theory::evaluate(Route::Exact, alpha, Quantity::lambda2, None, &cond)
         .map_err(terr)?
         .ok_or_else(|| SimulateError::NoTheory { run: run.name.clone(), alpha, what: "lambda2" })?;
     let relaxation_s = 1.0 / lambda2;
@@ -218,7 +227,7 @@ impl Progress for Silent {
 /// flight. Engine errors (e.g. inelastic collapse) are recorded in a
 /// `.failed.toml` marker and returned; they do not stop the other tasks.
 /// I/O errors do.
-pub fn execute(jobs: &[Job], tasks: &[Task], progress: &dyn Progress) -> Result<Outcome, anyhow_free::Error> {
+pub fn execute(jobs: &[Job], tasks: &[Task], progress: &dyn Progress) -> Result<Outcome, ExecuteError> {
     for (j, job) in jobs.iter().enumerate() {
         if tasks.iter().any(|t| t.job == j) {
             cache::ensure_manifest(&job.dir, &job.manifest)?;
@@ -229,7 +238,7 @@ pub fn execute(jobs: &[Job], tasks: &[Task], progress: &dyn Progress) -> Result<
     let failures = Mutex::new(Vec::new());
     let written = AtomicU64::new(0);
     let collisions = AtomicU64::new(0);
-    tasks.par_iter().try_for_each(|t| -> Result<(), anyhow_free::Error> {
+    tasks.par_iter().try_for_each(|t| -> Result<(), ExecuteError> {
         let job = &jobs[t.job];
         let last = AtomicU64::new(0);
         let cb = |done: u64| {
@@ -261,14 +270,104 @@ pub fn execute(jobs: &[Job], tasks: &[Task], progress: &dyn Progress) -> Result<
     Ok(Outcome { written: written.into_inner(), collisions: collisions.into_inner(), failures })
 }
 
-/// Errors of [`execute`] (kept free of anyhow: this is a library).
-pub mod anyhow_free {
-    use thiserror::Error;
-    #[derive(Debug, Error)]
-    pub enum Error {
-        #[error(transparent)]
-        Cache(#[from] crate::cache::CacheError),
-        #[error(transparent)]
-        Table(#[from] crate::table::TableError),
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::Profile;
+
+    fn run() -> RunDef {
+        RunDef {
+            name: "scan".into(),
+            profile: Profile::Quick,
+            engine: Engine::Edmd,
+            source: "md".into(),
+            n_particles: 500,
+            density: 0.02,
+            shear_rate: 6.32e-3,
+            alpha: vec![0.8, 0.9],
+            trajectories: 10,
+            base_seed: 3,
+            transient_relaxation_times: 5.0,
+            measure_collisions_per_particle: 150.0,
+            sample_every_s: 0.5,
+            max_lag_s: None,
+            collision_rate_factor: 1.0,
+        }
+    }
+
+    fn key(r: &RunDef, alpha: f64) -> RunKey {
+        job_for(r, alpha, Path::new("data")).unwrap().key
+    }
+
+    #[test]
+    fn key_ignores_names_profile_count_and_lag() {
+        let base = run();
+        let k = key(&base, 0.8);
+        let mut r = base.clone();
+        r.name = "renamed".into();
+        r.profile = Profile::Paper;
+        r.source = "md-label".into();
+        r.trajectories = 300;
+        r.max_lag_s = Some(10.0);
+        r.alpha = vec![0.8];
+        assert_eq!(key(&r, 0.8), k);
+    }
+
+    #[test]
+    fn key_follows_the_physics() {
+        let base = run();
+        let k = key(&base, 0.8);
+        assert_ne!(key(&base, 0.9), k, "alpha");
+        for edit in [
+            (|r: &mut RunDef| r.n_particles = 501) as fn(&mut RunDef),
+            |r| r.density = 0.021,
+            |r| r.shear_rate = 6.4e-3,
+            |r| r.base_seed = 4,
+            |r| r.transient_relaxation_times = 6.0,
+            |r| r.measure_collisions_per_particle = 100.0,
+            |r| r.sample_every_s = 0.25,
+            |r| r.engine = Engine::Dsmc,
+        ] {
+            let mut r = base.clone();
+            edit(&mut r);
+            assert_ne!(key(&r, 0.8), k, "{r:?}");
+        }
+    }
+
+    #[test]
+    fn start_temperature_and_transient_follow_theory() {
+        let r = run();
+        let j = job_for(&r, 0.8, Path::new("data")).unwrap();
+        let cond = Conditions { density: 0.02, shear_rate: 6.32e-3 };
+        let tb = theory::steady_temperature(0.8, &cond).unwrap();
+        let chi = enskog_chi_disks(packing_fraction(0.02));
+        assert!((j.spec.system.initial_temperature * chi * chi / tb - 1.0).abs() < 1e-14);
+        // Independent check of the time unit: theory::time_scale is v_s n at
+        // the Boltzmann T_s; our sampling interval is set at T_s / chi^2,
+        // where v_s is smaller by chi.
+        let ts = theory::time_scale(0.8, &cond).unwrap();
+        let dt = match j.spec.sample_every {
+            SampleEvery::Time(dt) => dt,
+            SampleEvery::CollisionsPerParticle(_) => unreachable!(),
+        };
+        assert!((dt * ts / chi - 0.5).abs() < 1e-12, "{dt} {ts}");
+        let l2 = theory::evaluate(Route::Exact, 0.8, Quantity::lambda2, None, &cond).unwrap().unwrap();
+        assert!(l2 > 0.0);
+        assert!((j.spec.transient_collisions_per_particle - 5.0 / l2 * BOLTZMANN_COLLISIONS_PER_S).abs() < 1e-9);
+    }
+
+    #[test]
+    fn seeds_are_independent_of_planning_order() {
+        let r = run();
+        let jobs = plan(&[r.clone()], Path::new("/nonexistent-usf-cache")).unwrap();
+        let (tasks, sum) = pending_tasks(&jobs, Shard::ALL);
+        assert_eq!(sum.pending, 20);
+        let (t2, s2) = pending_tasks(&jobs[1..], "2/3".parse().unwrap());
+        assert_eq!(s2.pending + s2.other_shards, 10);
+        for t in &t2 {
+            let full = tasks.iter().find(|x| x.job == 1 && x.index == t.index).unwrap();
+            assert_eq!(full.seed, t.seed, "seed of a trajectory must not depend on the shard or the job list");
+        }
     }
 }

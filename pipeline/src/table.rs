@@ -56,7 +56,7 @@ pub struct ReducedRow {
 pub const THEORY_COLUMNS: [&str; 5] = ["route", "alpha", "quantity", "s", "value"];
 pub const REDUCED_COLUMNS: [&str; 7] = ["source", "alpha", "quantity", "s", "value", "stderr", "n_traj"];
 
-fn col<T, P>(name: &str, values: T) -> Column
+fn col<T, P: ?Sized>(name: &str, values: T) -> Column
 where
     Series: NamedFrom<T, P>,
 {
@@ -189,13 +189,13 @@ fn f64s(path: &Path, df: &DataFrame, name: &str) -> Result<Vec<Option<f64>>, Tab
     let c = df.column(name).map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?;
     let c = c.cast(&DataType::Float64).map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?;
     let ca = c.f64().map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?;
-    Ok(ca.into_iter().collect())
+    Ok(ca.iter().collect())
 }
 
 fn strs(path: &Path, df: &DataFrame, name: &str) -> Result<Vec<Option<String>>, TableError> {
     let c = df.column(name).map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?;
     let ca = c.str().map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?;
-    Ok(ca.into_iter().map(|o| o.map(str::to_string)).collect())
+    Ok(ca.iter().map(|o| o.map(str::to_string)).collect())
 }
 
 fn required<T>(path: &Path, column: &str, row: usize, v: Option<T>) -> Result<T, TableError> {
@@ -243,7 +243,7 @@ pub fn read_reduced(path: &Path) -> Result<Vec<ReducedRow>, TableError> {
     let n_traj: Vec<Option<i64>> = {
         let c = df.column("n_traj").map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?;
         let c = c.cast(&DataType::Int64).map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?;
-        c.i64().map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?.into_iter().collect()
+        c.i64().map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?.iter().collect()
     };
     (0..df.height())
         .map(|i| {

@@ -65,7 +65,7 @@ pub struct ReducedSpec {
     pub alpha: Option<Vec<f64>>,
     pub time_axis: TimeAxis,
     /// A trajectory is unstable when the window mean of a homogeneity mode
-    /// exceeds this multiple of its ideal-gas expectation (see `reduce`).
+    /// exceeds this multiple of the ensemble median (see `reduce::checks`).
     pub homogeneity_threshold: f64,
 }
 
@@ -227,7 +227,7 @@ impl ReducedSpec {
                 file,
                 "reduced.homogeneity_threshold",
                 threshold,
-                "a number in (1, 1000] (multiples of the ideal-gas expectation)",
+                "a number in (1, 1000] (multiples of the ensemble median of each homogeneity mode)",
             ));
         }
         let two_time = quantities.iter().any(|q| q.is_two_time());

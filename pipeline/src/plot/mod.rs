@@ -76,6 +76,7 @@
 
 pub mod caption;
 pub mod compare;
+pub mod diff;
 pub mod font;
 pub mod palette;
 pub mod plotted;
@@ -118,4 +119,83 @@ pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<(), PlotErro
     ));
     std::fs::write(&tmp, bytes).map_err(|e| PlotError::io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| PlotError::io(path, e))
+}
+
+/// The figure configs in `dir`: every `*.toml` with a `[plot]` table, by file stem, sorted.
+pub fn figure_configs(dir: &std::path::Path) -> Result<Vec<(String, std::path::PathBuf, spec::PlotSpec)>, PlotError> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| PlotError::io(dir, e))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    let mut out = Vec::new();
+    for f in files {
+        if let Some(spec) = spec::PlotSpec::from_config_file(&f)? {
+            let name = f.file_stem().and_then(|s| s.to_str()).unwrap_or_default().to_string();
+            out.push((name, f, spec));
+        }
+    }
+    Ok(out)
+}
+
+/// A figure's own tables, as the other stages name them: `<data>/theory/<name>` and
+/// `<data>/reduced/<name>` (`.parquet`, else `.csv`), where `<name>` is the `name` key of the
+/// config's `[theory]` / `[reduced]` table, or the config's stem. A table that does not exist is
+/// left out (its series are then reported missing, or skipped if optional).
+pub fn figure_inputs(config: &std::path::Path, data: &std::path::Path) -> Result<(Vec<PathBuf>, Vec<PathBuf>), PlotError> {
+    let text = std::fs::read_to_string(config).map_err(|e| PlotError::io(config, e))?;
+    let table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| PlotError::Spec { file: config.display().to_string(), msg: e.to_string() })?;
+    let stem = config.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
+    let pick = |section: &str| -> Vec<PathBuf> {
+        let Some(t) = table.get(section).and_then(|t| t.as_table()) else { return vec![] };
+        let name = t.get("name").and_then(|n| n.as_str()).unwrap_or(stem);
+        ["parquet", "csv"]
+            .iter()
+            .map(|ext| data.join(section).join(format!("{name}.{ext}")))
+            .find(|p| p.is_file())
+            .into_iter()
+            .collect()
+    };
+    Ok((pick("theory"), pick("reduced")))
+}
+
+/// What [`write_figure`] wrote.
+#[derive(Debug)]
+pub struct Written {
+    pub files: Vec<PathBuf>,
+    pub remarks: Vec<String>,
+}
+
+/// Resolves one figure against the tables and writes `<out>/<name>.{svg,png,csv,caption.md}`.
+pub fn write_figure(
+    name: &str,
+    spec: &spec::PlotSpec,
+    tables: &tables::Tables,
+    inputs: &[String],
+    out: &std::path::Path,
+    profile: Option<&str>,
+    png: bool,
+) -> Result<Written, PlotError> {
+    let fig = resolve::resolve(name, spec, tables)?;
+    std::fs::create_dir_all(out).map_err(|e| PlotError::io(out, e))?;
+    let mut files = Vec::new();
+    let mut put = |ext: &str, bytes: &[u8]| -> Result<(), PlotError> {
+        let p = out.join(format!("{name}.{ext}"));
+        write_atomic(&p, bytes)?;
+        files.push(p);
+        Ok(())
+    };
+    put("svg", render::svg(&fig)?.as_bytes())?;
+    put("csv", plotted::to_csv(&plotted::rows(&fig)).as_bytes())?;
+    put("caption.md", caption::caption(spec, &fig, inputs, profile).as_bytes())?;
+    if png {
+        let (w, h, px) = render::raster(&fig)?;
+        let p = out.join(format!("{name}.png"));
+        render::write_png(&p, w, h, &px)?;
+        files.push(p);
+    }
+    Ok(Written { files, remarks: fig.remarks })
 }

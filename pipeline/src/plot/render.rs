@@ -17,6 +17,53 @@ use super::resolve::{Figure, Panel, Series};
 use super::spec::LegendPos;
 use super::ticks::{Scale, ticks};
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Level {
+    Normal,
+    Sub,
+    Sup,
+}
+
+/// Splits `B_{ij}(0)`, `c^{2}`, `c_y` into runs of normal, subscript and superscript text (one
+/// level deep; Unicode sub- and superscript characters need no markup).
+pub fn rich(text: &str) -> Vec<(String, Level)> {
+    let mut out: Vec<(String, Level)> = Vec::new();
+    let mut cur = String::new();
+    let mut it = text.chars().peekable();
+    while let Some(c) = it.next() {
+        let level = match c {
+            '_' => Level::Sub,
+            '^' => Level::Sup,
+            _ => {
+                cur.push(c);
+                continue;
+            }
+        };
+        let mut run = String::new();
+        if it.peek() == Some(&'{') {
+            it.next();
+            for d in it.by_ref() {
+                if d == '}' {
+                    break;
+                }
+                run.push(d);
+            }
+        } else if let Some(d) = it.next() {
+            run.push(d);
+        }
+        if !cur.is_empty() {
+            out.push((std::mem::take(&mut cur), Level::Normal));
+        }
+        if !run.is_empty() {
+            out.push((run, level));
+        }
+    }
+    if !cur.is_empty() {
+        out.push((cur, Level::Normal));
+    }
+    out
+}
+
 /// Scale of the SVG's user units over nominal pixels.
 pub const SVG_SCALE: u32 = 2;
 /// Scale of the PNG over nominal pixels, and of its supersampled drawing.
@@ -45,7 +92,15 @@ fn rgb(c: Rgb) -> RGBColor {
 struct Pen<'a, DB: DrawingBackend> {
     area: &'a DrawingArea<DB, Shift>,
     k: f64,
+    /// Font size factor applied when drawing, not when measuring (see [`SVG_TEXT_BOOST`]).
+    boost: f64,
 }
+
+/// plotters measures and rasterises text at an ab_glyph scale whose em is size / 1.164 for
+/// DejaVu Sans ((ascent − descent) / units per em = 2384 / 2048), but writes SVG font-size as
+/// size / 1.24. Drawing SVG text this much larger makes the SVG's text the size it was measured
+/// at, and the same as the PNG's.
+pub const SVG_TEXT_BOOST: f64 = 1.24 / (2384.0 / 2048.0);
 
 impl<DB: DrawingBackend> Pen<'_, DB> {
     fn p(&self, (x, y): (f64, f64)) -> (i32, i32) {
@@ -57,17 +112,75 @@ impl<DB: DrawingBackend> Pen<'_, DB> {
     fn font(&self, size: f64) -> TextStyle<'static> {
         TextStyle::from(FontDesc::new(font::family(), size * self.k, FontStyle::Normal)).color(&BLACK)
     }
-    /// Text extent in nominal px.
-    fn measure(&self, text: &str, size: f64) -> Result<(f64, f64), PlotError> {
-        let (w, h) = self.area.estimate_text_size(text, &self.font(size)).map_err(de)?;
-        Ok((w as f64 / self.k, h as f64 / self.k))
+    /// Width of plain text in nominal px.
+    fn plain_width(&self, text: &str, size: f64) -> Result<f64, PlotError> {
+        let (w, _) = self.area.estimate_text_size(text, &self.font(size)).map_err(de)?;
+        Ok(w as f64 / self.k)
     }
-    fn text(&self, text: &str, at: (f64, f64), size: f64, h: HPos, v: VPos, rotate: bool) -> Result<(), PlotError> {
-        let mut style = self.font(size).pos(Pos::new(h, v));
-        if rotate {
-            style = style.transform(FontTransform::Rotate270);
+    /// Lays out a label with `_{…}` / `^{…}` markup: each run with its offset along the text, its
+    /// shift across it (towards the text's "down") and its size; and the total advance.
+    fn layout(&self, text: &str, size: f64) -> Result<(Vec<(String, f64, f64, f64)>, f64), PlotError> {
+        let mut out = Vec::new();
+        let (mut adv, mut sub_start, mut sub_w) = (0.0, None::<f64>, 0.0f64);
+        for (run, level) in rich(text) {
+            let (sz, shift) = match level {
+                Level::Normal => (size, 0.0),
+                Level::Sub => (0.72 * size, 0.26 * size),
+                Level::Sup => (0.72 * size, -0.36 * size),
+            };
+            let w = self.plain_width(&run, sz)?;
+            let x = match (level, sub_start) {
+                // A superscript right after a subscript stacks above it, as TeX does.
+                (Level::Sup, Some(x0)) => {
+                    adv = x0 + w.max(sub_w);
+                    sub_start = None;
+                    x0
+                }
+                (Level::Sub, _) => {
+                    sub_start = Some(adv);
+                    sub_w = w;
+                    adv += w;
+                    adv - w
+                }
+                _ => {
+                    sub_start = None;
+                    adv += w;
+                    adv - w
+                }
+            };
+            out.push((run, x, shift, sz));
         }
-        self.area.draw(&Text::new(text.to_string(), self.p(at), style)).map_err(de)
+        Ok((out, adv))
+    }
+    /// Extent of a label (with markup) in nominal px.
+    fn measure(&self, text: &str, size: f64) -> Result<(f64, f64), PlotError> {
+        Ok((self.layout(text, size)?.1, size))
+    }
+    /// Draws a label (with markup); `h` places it along its baseline, `v` across; `rotate` turns
+    /// it to read upwards.
+    fn text(&self, text: &str, at: (f64, f64), size: f64, h: HPos, v: VPos, rotate: bool) -> Result<(), PlotError> {
+        let (runs, total) = self.layout(text, size)?;
+        let start = match h {
+            HPos::Left => 0.0,
+            HPos::Center => -total / 2.0,
+            HPos::Right => -total,
+        };
+        // Every run is drawn centred on its own line; `v` moves the label's centre line.
+        let across = match v {
+            VPos::Top => 0.5 * size,
+            VPos::Center => 0.0,
+            VPos::Bottom => -0.5 * size,
+        };
+        for (run, x, shift, sz) in runs {
+            let (along, off) = (start + x, across + shift);
+            let p = if rotate { (at.0 + off, at.1 - along) } else { (at.0 + along, at.1 + off) };
+            let mut style = self.font(sz * self.boost).pos(Pos::new(HPos::Left, VPos::Center));
+            if rotate {
+                style = style.transform(FontTransform::Rotate270);
+            }
+            self.area.draw(&Text::new(run, self.p(p), style)).map_err(de)?;
+        }
+        Ok(())
     }
     fn line(&self, pts: &[(f64, f64)], color: Rgb, width: f64) -> Result<(), PlotError> {
         let pts: Vec<_> = pts.iter().map(|&q| self.p(q)).collect();
@@ -282,33 +395,50 @@ fn draw_points<DB: DrawingBackend>(pen: &Pen<DB>, f: &Frame, s: &Series) -> Resu
     Ok(())
 }
 
-fn legend_sample<DB: DrawingBackend>(pen: &Pen<DB>, st: &Style, (x, y): (f64, f64), w: f64) -> Result<(), PlotError> {
+/// One legend sample: the lines of its series, then their markers with a short error bar.
+fn legend_sample<DB: DrawingBackend>(pen: &Pen<DB>, styles: &[Style], (x, y): (f64, f64), w: f64) -> Result<(), PlotError> {
     let mid = (x + w / 2.0, y);
-    if let Some((m, filled)) = st.marker {
-        pen.line(&[(mid.0, y - 7.0), (mid.0, y + 7.0)], st.color, st.width)?;
-        for yy in [y - 7.0, y + 7.0] {
-            pen.line(&[(mid.0 - CAP_HALF, yy), (mid.0 + CAP_HALF, yy)], st.color, st.width)?;
-        }
-        draw_marker(pen, mid, m, filled, st.color, MARKER_R * st.size)
-    } else {
+    for st in styles.iter().filter(|s| s.marker.is_none()) {
         let pattern: Vec<f64> = st.line.unwrap_or(LineKind::Solid).pattern().iter().map(|l| l * st.width).collect();
         for d in dashes(&[(x, y), (x + w, y)], &pattern) {
             pen.line(&d, st.color, st.width)?;
         }
-        Ok(())
     }
+    for st in styles {
+        if let Some((m, filled)) = st.marker {
+            pen.line(&[(mid.0, y - 7.0), (mid.0, y + 7.0)], st.color, st.width)?;
+            for yy in [y - 7.0, y + 7.0] {
+                pen.line(&[(mid.0 - CAP_HALF, yy), (mid.0 + CAP_HALF, yy)], st.color, st.width)?;
+            }
+            draw_marker(pen, mid, m, filled, st.color, MARKER_R * st.size)?;
+        }
+    }
+    Ok(())
+}
+
+/// Legend entries in order of first appearance; series sharing a label share an entry.
+fn legend_entries(panel: &Panel) -> Vec<(&str, Vec<Style>)> {
+    let mut out: Vec<(&str, Vec<Style>)> = Vec::new();
+    for s in panel.series.iter().filter(|s| s.in_legend) {
+        match out.iter_mut().find(|e| e.0 == s.label) {
+            Some(e) => e.1.push(s.style),
+            None => out.push((&s.label, vec![s.style])),
+        }
+    }
+    out
 }
 
 fn draw_legend<DB: DrawingBackend>(pen: &Pen<DB>, f: &Frame, panel: &Panel) -> Result<(), PlotError> {
-    if panel.legend == LegendPos::None || panel.series.is_empty() {
+    let entries = legend_entries(panel);
+    if panel.legend == LegendPos::None || entries.is_empty() {
         return Ok(());
     }
     let (sample_w, gap, pad, row) = (34.0, 8.0, 7.0, 1.5 * LEGEND_FONT);
     let mut tw: f64 = 0.0;
-    for s in &panel.series {
-        tw = tw.max(pen.measure(&s.label, LEGEND_FONT)?.0);
+    for (label, _) in &entries {
+        tw = tw.max(pen.measure(label, LEGEND_FONT)?.0);
     }
-    let (w, h) = (pad + sample_w + gap + tw + pad, 2.0 * pad + row * panel.series.len() as f64 - 0.2 * row);
+    let (w, h) = (pad + sample_w + gap + tw + pad, 2.0 * pad + row * entries.len() as f64 - 0.2 * row);
     let inset = 9.0;
     let bx = match panel.legend {
         LegendPos::UpperLeft | LegendPos::LowerLeft => f.x0 + inset,
@@ -321,10 +451,10 @@ fn draw_legend<DB: DrawingBackend>(pen: &Pen<DB>, f: &Frame, panel: &Panel) -> R
     pen.rect((bx, by), (bx + w, by + h), Rgb(255, 255, 255))?;
     let edge = Rgb(170, 170, 170);
     pen.line(&[(bx, by), (bx + w, by), (bx + w, by + h), (bx, by + h), (bx, by)], edge, 0.8)?;
-    for (i, s) in panel.series.iter().enumerate() {
+    for (i, (label, styles)) in entries.iter().enumerate() {
         let y = by + pad + 0.4 * row + row * i as f64;
-        legend_sample(pen, &s.style, (bx + pad, y), sample_w)?;
-        pen.text(&s.label, (bx + pad + sample_w + gap, y), LEGEND_FONT, HPos::Left, VPos::Center, false)?;
+        legend_sample(pen, styles, (bx + pad, y), sample_w)?;
+        pen.text(label, (bx + pad + sample_w + gap, y), LEGEND_FONT, HPos::Left, VPos::Center, false)?;
     }
     Ok(())
 }
@@ -341,13 +471,13 @@ fn draw_panel<DB: DrawingBackend>(pen: &Pen<DB>, panel: &Panel, ox: f64, (pw, ph
     let bottom = 8.0 + TICK_FONT + 10.0 + label_h + 12.0;
     let f = Frame { x0: ox + left, y0: 14.0, x1: ox + pw - 22.0, y1: ph - bottom, sx: panel.x, sy: panel.y };
 
-    for s in &panel.series {
+    for s in panel.series.iter().filter(|s| !s.is_key()) {
         if !s.is_points() {
             let pts: Vec<_> = s.points.iter().map(|q| (q.x, q.y)).collect();
             draw_curve(pen, &f, &pts, &s.style)?;
         }
     }
-    for s in panel.series.iter().filter(|s| s.is_points()) {
+    for s in panel.series.iter().filter(|s| s.is_points() && !s.is_key()) {
         draw_points(pen, &f, s)?;
     }
 
@@ -382,17 +512,17 @@ fn draw_panel<DB: DrawingBackend>(pen: &Pen<DB>, panel: &Panel, ox: f64, (pw, ph
 
     draw_legend(pen, &f, panel)?;
     if let Some(tag) = &panel.tag {
-        let (x, h) = if panel.legend == LegendPos::UpperLeft { (f.x1 - 9.0, HPos::Right) } else { (f.x0 + 9.0, HPos::Left) };
-        pen.text(tag, (x, f.y0 + 8.0), TAG_FONT, h, VPos::Top, false)?;
+        let (x, h) = if panel.legend == LegendPos::UpperLeft { (f.x1 - 12.0, HPos::Right) } else { (f.x0 + 12.0, HPos::Left) };
+        pen.text(tag, (x, f.y0 + 12.0), TAG_FONT, h, VPos::Top, false)?;
     }
     Ok(())
 }
 
 /// Draws `fig` on `area`, whose size must be the figure's canvas times `k`.
-pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure, k: f64) -> Result<(), PlotError> {
+pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure, k: f64, text_boost: f64) -> Result<(), PlotError> {
     font::ensure_registered()?;
     area.fill(&WHITE).map_err(de)?;
-    let pen = Pen { area, k };
+    let pen = Pen { area, k, boost: text_boost };
     let (w, h) = (fig.size.0 as f64, fig.size.1 as f64);
     let n = fig.panels.len().max(1) as f64;
     for (i, p) in fig.panels.iter().enumerate() {
@@ -408,7 +538,7 @@ pub fn svg(fig: &Figure) -> Result<String, PlotError> {
     let mut out = String::new();
     {
         let area = SVGBackend::with_string(&mut out, (sw, sh)).into_drawing_area();
-        draw(&area, fig, SVG_SCALE as f64)?;
+        draw(&area, fig, SVG_SCALE as f64, SVG_TEXT_BOOST)?;
         area.present().map_err(de)?;
     }
     // Declare the nominal size; the viewBox keeps the finer user units.
@@ -428,7 +558,7 @@ pub fn raster(fig: &Figure) -> Result<(u32, u32, Vec<u8>), PlotError> {
     let mut big = vec![255u8; (bw * bh * 3) as usize];
     {
         let area = BitMapBackend::with_buffer(&mut big, (bw, bh)).into_drawing_area();
-        draw(&area, fig, (PNG_SCALE * s) as f64)?;
+        draw(&area, fig, (PNG_SCALE * s) as f64, 1.0)?;
         area.present().map_err(de)?;
     }
     Ok((w, h, downsample(&big, bw, bh, s)))
@@ -509,6 +639,14 @@ mod tests {
         // Something besides white was drawn, and mostly white remains.
         let ink = px.chunks(3).filter(|p| p != &[255, 255, 255]).count();
         assert!(ink > 10_000 && ink < (w * h / 2) as usize, "{ink}");
+    }
+
+    #[test]
+    fn markup_splits_into_levels() {
+        use Level::*;
+        assert_eq!(rich("B_{ij}(0)"), vec![("B".into(), Normal), ("ij".into(), Sub), ("(0)".into(), Normal)]);
+        assert_eq!(rich("⟨c²c_y^{2}⟩"), vec![("⟨c²c".into(), Normal), ("y".into(), Sub), ("2".into(), Sup), ("⟩".into(), Normal)]);
+        assert_eq!(rich("α"), vec![("α".into(), Normal)]);
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! From a `[plot]` table and the tables to what is drawn: the selection of rows, nothing else.
 
 use super::palette::{self, Style};
-use super::spec::{LegendPos, PlotSpec, SeriesSpec, XVar, panel_id};
+use super::spec::{LegendPos, PanelSpec, PlotSpec, SeriesSpec, XVar, panel_id};
 use super::tables::{Tables, same};
 use super::ticks::{Scale, auto_range};
 use super::PlotError;
@@ -23,11 +23,17 @@ pub struct Series {
     pub points: Vec<Point>,
     /// Trajectories behind each point (simulation series), for the caption.
     pub n_traj: Vec<i64>,
+    /// Whether the legend shows it. Series with the same label share one legend entry; a series
+    /// without points is a legend-only key.
+    pub in_legend: bool,
 }
 
 impl Series {
     pub fn is_points(&self) -> bool {
         self.style.marker.is_some()
+    }
+    pub fn is_key(&self) -> bool {
+        self.points.is_empty()
     }
 }
 
@@ -52,7 +58,7 @@ pub struct Figure {
     pub remarks: Vec<String>,
 }
 
-fn style_of(s: &SeriesSpec) -> Style {
+pub(crate) fn style_of(s: &SeriesSpec) -> Style {
     let color = |c: &Option<String>| c.as_deref().and_then(|c| palette::parse_color(c).ok());
     match s {
         SeriesSpec::Points { quantity, source, color: c, marker, filled, .. } => {
@@ -78,6 +84,13 @@ fn style_of(s: &SeriesSpec) -> Style {
             st.line = line.or(st.line);
             st
         }
+        SeriesSpec::Key { color: c, line, marker, filled, .. } => Style {
+            color: color(c).unwrap_or(palette::BLACK),
+            line: *line,
+            marker: marker.map(|m| (m, filled.unwrap_or(true))),
+            width: if marker.is_some() { 1.2 } else { 2.0 },
+            size: 1.0,
+        },
     }
 }
 
@@ -141,6 +154,7 @@ fn select(fig: &str, panel_x: XVar, key: &str, s: &SeriesSpec, t: &Tables) -> Re
             .filter(|r| &r.route == route && &r.quantity == quantity)
             .filter_map(|r| row_x(panel_x, *alpha, r.alpha, r.s).map(|x| (Point { x, y: r.value, err: None }, 0)))
             .collect(),
+        SeriesSpec::Key { .. } => vec![],
         SeriesSpec::Slope { rate, route, alpha, x_span, anchor_x, anchor_y, anchor_quantity, anchor_factor, .. } => {
             let r = theory_one(t, fig, key, route, rate, *alpha)?;
             let x0 = anchor_x.unwrap_or(x_span[0]);
@@ -179,11 +193,56 @@ fn select(fig: &str, panel_x: XVar, key: &str, s: &SeriesSpec, t: &Tables) -> Re
                 format!("route={route}, quantity={quantity}, {}", where_x(*alpha))
             }
             SeriesSpec::Slope { .. } => "the slope's x_span".into(),
+            SeriesSpec::Key { .. } => return Ok((vec![], vec![])),
         };
         return Err(missing(if matches!(s, SeriesSpec::Points { .. }) { "reduced" } else { "theory" }, filter));
     }
     out.sort_by(|a, b| a.0.x.total_cmp(&b.0.x));
     Ok(out.into_iter().unzip())
+}
+
+/// A panel around its series: axis ranges (given, or from the data), labels, tag.
+pub(crate) fn panel(name: &str, i: usize, two: bool, p: &PanelSpec, series: Vec<Series>, remarks: &mut Vec<String>) -> Result<Panel, PlotError> {
+    let xs = || series.iter().flat_map(|s| s.points.iter().map(|p| p.x));
+    let ys = || {
+        series.iter().flat_map(|s| {
+            s.points.iter().flat_map(|p| {
+                let e = p.err.unwrap_or(0.0);
+                [p.y - e, p.y + e]
+            })
+        })
+    };
+    let bad = |what: &str| PlotError::Figure {
+        figure: name.into(),
+        msg: format!("panel {}: no finite data to choose the {what} range from; give it in [plot]", panel_id(i)),
+    };
+    let (x0, x1) = match p.x_range {
+        Some([a, b]) => (a, b),
+        None => auto_range(xs(), false, 0.04).ok_or_else(|| bad("x"))?,
+    };
+    let (y0, y1) = match p.y_range {
+        Some([a, b]) => (a, b),
+        None => auto_range(ys(), p.log_y, 0.06).ok_or_else(|| bad("y"))?,
+    };
+    let x = Scale::Linear { lo: x0, hi: x1 };
+    let y = if p.log_y { Scale::Log10 { lo: y0, hi: y1 } } else { Scale::Linear { lo: y0, hi: y1 } };
+    for s in &series {
+        let outside = s.points.iter().filter(|q| !x.contains(q.x) || !y.contains(q.y)).count();
+        if outside > 0 && s.is_points() {
+            remarks.push(format!(
+                "{outside} of {} points of “{}” ({}) lie outside the axis range and are not drawn.",
+                s.points.len(),
+                s.label,
+                s.key
+            ));
+        }
+    }
+    let tag = p.tag.clone().or_else(|| two.then(|| format!("({})", panel_id(i))));
+    let x_label = p.x_label.clone().unwrap_or_else(|| match p.x {
+        XVar::Alpha => "α".into(),
+        XVar::S => "s".into(),
+    });
+    Ok(Panel { tag, x_label, y_label: p.y_label.clone(), x, y, legend: p.legend, series })
 }
 
 /// Resolves every series of `spec` against the tables. A missing non-optional series is an error
@@ -198,61 +257,27 @@ pub fn resolve(name: &str, spec: &PlotSpec, tables: &Tables) -> Result<Figure, P
             let key = format!("{}/{}", panel_id(i), s.key());
             let optional = matches!(s, SeriesSpec::Points { optional: true, .. } | SeriesSpec::Curve { optional: true, .. });
             match select(name, p.x, &key, s, tables) {
-                Ok((points, n_traj)) => {
-                    series.push(Series { key, label: s.label().to_string(), style: style_of(s), points, n_traj })
-                }
+                Ok((points, n_traj)) => series.push(Series {
+                    key,
+                    label: s.label().to_string(),
+                    style: style_of(s),
+                    points,
+                    n_traj,
+                    in_legend: s.in_legend(),
+                }),
                 Err(PlotError::MissingData { .. }) if optional => {
                     remarks.push(format!("“{}” ({key}) is not drawn: the table has no rows for it.", s.label()));
                 }
                 Err(e) => return Err(e),
             }
         }
-        let xs = || series.iter().flat_map(|s| s.points.iter().map(|p| p.x));
-        let ys = || {
-            series.iter().flat_map(|s| {
-                s.points.iter().flat_map(|p| {
-                    let e = p.err.unwrap_or(0.0);
-                    [p.y - e, p.y + e]
-                })
-            })
-        };
-        let bad = |what: &str| PlotError::Figure {
-            figure: name.into(),
-            msg: format!("panel {}: no finite data to choose the {what} range from; give it in [plot]", panel_id(i)),
-        };
-        let (x0, x1) = match p.x_range {
-            Some([a, b]) => (a, b),
-            None => auto_range(xs(), false, 0.04).ok_or_else(|| bad("x"))?,
-        };
-        let (y0, y1) = match p.y_range {
-            Some([a, b]) => (a, b),
-            None => auto_range(ys(), p.log_y, 0.06).ok_or_else(|| bad("y"))?,
-        };
-        let x = Scale::Linear { lo: x0, hi: x1 };
-        let y = if p.log_y { Scale::Log10 { lo: y0, hi: y1 } } else { Scale::Linear { lo: y0, hi: y1 } };
-        for s in &series {
-            let outside = s.points.iter().filter(|q| !x.contains(q.x) || !y.contains(q.y)).count();
-            if outside > 0 && s.is_points() {
-                remarks.push(format!(
-                    "{outside} of {} points of “{}” ({}) lie outside the axis range and are not drawn.",
-                    s.points.len(),
-                    s.label,
-                    s.key
-                ));
-            }
-        }
-        let tag = p.tag.clone().or_else(|| two.then(|| format!("({})", panel_id(i))));
-        let x_label = p.x_label.clone().unwrap_or_else(|| match p.x {
-            XVar::Alpha => "α".into(),
-            XVar::S => "s".into(),
-        });
-        panels.push(Panel { tag, x_label, y_label: p.y_label.clone(), x, y, legend: p.legend, series });
+        panels.push(panel(name, i, two, p, series, &mut remarks)?);
     }
     Ok(Figure { name: name.into(), size: spec.canvas(), panels, remarks })
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::plot::tables::{ReducedRow, TheoryRow};
 

@@ -77,6 +77,7 @@ pub enum SeriesSpec {
         color: Option<String>,
         marker: Option<MarkerKind>,
         filled: Option<bool>,
+        in_legend: Option<bool>,
     },
     Curve {
         quantity: String,
@@ -87,6 +88,7 @@ pub enum SeriesSpec {
         optional: bool,
         color: Option<String>,
         line: Option<LineKind>,
+        in_legend: Option<bool>,
     },
     Slope {
         rate: String,
@@ -100,6 +102,15 @@ pub enum SeriesSpec {
         label: String,
         color: Option<String>,
         line: Option<LineKind>,
+        in_legend: Option<bool>,
+    },
+    /// A legend entry without data, e.g. one "long dashes: exact in α" for several curves.
+    Key {
+        label: String,
+        color: Option<String>,
+        line: Option<LineKind>,
+        marker: Option<MarkerKind>,
+        filled: Option<bool>,
     },
 }
 
@@ -112,7 +123,17 @@ impl SeriesSpec {
         match self {
             SeriesSpec::Points { label, .. }
             | SeriesSpec::Curve { label, .. }
-            | SeriesSpec::Slope { label, .. } => label,
+            | SeriesSpec::Slope { label, .. }
+            | SeriesSpec::Key { label, .. } => label,
+        }
+    }
+
+    pub fn in_legend(&self) -> bool {
+        match self {
+            SeriesSpec::Points { in_legend, .. } | SeriesSpec::Curve { in_legend, .. } | SeriesSpec::Slope { in_legend, .. } => {
+                in_legend.unwrap_or(true)
+            }
+            SeriesSpec::Key { .. } => true,
         }
     }
 
@@ -120,6 +141,7 @@ impl SeriesSpec {
         match self {
             SeriesSpec::Points { alpha, .. } | SeriesSpec::Curve { alpha, .. } => *alpha,
             SeriesSpec::Slope { alpha, .. } => Some(*alpha),
+            SeriesSpec::Key { .. } => None,
         }
     }
 
@@ -129,6 +151,7 @@ impl SeriesSpec {
             SeriesSpec::Points { source, quantity, .. } => (source.as_str(), quantity.as_str()),
             SeriesSpec::Curve { route, quantity, .. } => (route.as_str(), quantity.as_str()),
             SeriesSpec::Slope { rate, .. } => ("slope", rate.as_str()),
+            SeriesSpec::Key { label, .. } => ("key", label.as_str()),
         };
         match self.alpha() {
             Some(a) => format!("{what}:{q}@{a}"),
@@ -194,7 +217,7 @@ impl PlotSpec {
             for (j, s) in p.series.iter().enumerate() {
                 let at = format!("{at}.series[{j}]");
                 match (p.x, s.alpha()) {
-                    (XVar::S, None) => {
+                    (XVar::S, None) if !matches!(s, SeriesSpec::Key { .. }) => {
                         return Err(format!("{at}.alpha: required when the panel's x = \"s\""));
                     }
                     (XVar::Alpha, Some(_)) if !matches!(s, SeriesSpec::Slope { .. }) => {
@@ -225,7 +248,8 @@ impl PlotSpec {
                 if let Some(c) = match s {
                     SeriesSpec::Points { color, .. }
                     | SeriesSpec::Curve { color, .. }
-                    | SeriesSpec::Slope { color, .. } => color.as_deref(),
+                    | SeriesSpec::Slope { color, .. }
+                    | SeriesSpec::Key { color, .. } => color.as_deref(),
                 } {
                     super::palette::parse_color(c).map_err(|e| format!("{at}.color: {e}"))?;
                 }

@@ -143,7 +143,7 @@ impl Cols<'_> {
         let c = self.df.column(name).map_err(|e| self.err(name, e))?;
         let c = c.cast(&DataType::String).map_err(|e| self.err(name, e))?;
         let ca = c.str().map_err(|e| self.err(name, e))?;
-        ca.into_iter()
+        ca.iter()
             .enumerate()
             .map(|(i, v)| v.map(str::to_string).ok_or_else(|| self.err(name, format!("row {i} is empty"))))
             .collect()
@@ -151,7 +151,7 @@ impl Cols<'_> {
     fn opt_f64(&self, name: &str) -> Result<Vec<Option<f64>>, PlotError> {
         let c = self.df.column(name).map_err(|e| self.err(name, e))?;
         let c = c.strict_cast(&DataType::Float64).map_err(|e| self.err(name, e))?;
-        Ok(c.f64().map_err(|e| self.err(name, e))?.into_iter().collect())
+        Ok(c.f64().map_err(|e| self.err(name, e))?.iter().collect())
     }
     fn f64s(&self, name: &str) -> Result<Vec<f64>, PlotError> {
         self.opt_f64(name)?
@@ -164,7 +164,7 @@ impl Cols<'_> {
         let c = self.df.column(name).map_err(|e| self.err(name, e))?;
         let c = c.strict_cast(&DataType::Int64).map_err(|e| self.err(name, e))?;
         let ca = c.i64().map_err(|e| self.err(name, e))?;
-        ca.into_iter()
+        ca.iter()
             .enumerate()
             .map(|(i, v)| v.ok_or_else(|| self.err(name, format!("row {i} is empty"))))
             .collect()

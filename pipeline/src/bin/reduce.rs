@@ -1,0 +1,152 @@
+//! `reduce`: the measured tables `source,alpha,quantity,s,value,stderr,n_traj`
+//! of the figures, from the cached trajectories.
+//!
+//!     reduce --profile quick                   # every figure with a [reduced] table
+//!     reduce --profile paper --figures fig5 --out data/reduced
+//!
+//! All tables are computed before any is written; a missing trajectory is
+//! an error unless --allow-partial.
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use pipeline::config::{Figures, Profile, TimeAxis};
+use pipeline::reduce::{self, JobReduction};
+use pipeline::simulate;
+use pipeline::table;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(about = "Reduce cached trajectories to the figures' tables, with jackknife errors")]
+struct Args {
+    #[arg(long, default_value = "paper")]
+    profile: Profile,
+    /// `all`, or comma-separated figure names.
+    #[arg(long, default_value = "all")]
+    figures: String,
+    #[arg(long, default_value = "figures")]
+    figures_dir: PathBuf,
+    /// Data directory holding runs/.
+    #[arg(long, default_value = "data")]
+    data: PathBuf,
+    /// Output directory of the tables.
+    #[arg(long, default_value = "data/reduced")]
+    out: PathBuf,
+    /// Reduce whatever trajectories exist instead of failing on missing ones.
+    #[arg(long)]
+    allow_partial: bool,
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+#[derive(Serialize)]
+struct Meta<'a> {
+    table: &'a str,
+    figure: &'a str,
+    profile: &'a str,
+    time_axis: &'a str,
+    jobs: Vec<&'a JobReduction>,
+}
+
+fn main() -> Result<()> {
+    let args = Args::parse();
+    if let Some(n) = args.threads {
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
+    }
+    let figs = Figures::load(&args.figures_dir)?;
+    let sel: Vec<String> =
+        if args.figures == "all" { Vec::new() } else { args.figures.split(',').map(|s| s.trim().to_string()).collect() };
+    let chosen: Vec<_> = figs.select(&sel)?.into_iter().filter(|f| f.reduced.is_some()).collect();
+
+    // Each (run key, threshold) is reduced once, however many figures use it.
+    let mut cache: BTreeMap<(String, u64), JobReduction> = BTreeMap::new();
+    let mut outputs = Vec::new();
+    for fig in &chosen {
+        let spec = fig.reduced.as_ref().expect("filtered");
+        let mut rows = Vec::new();
+        let mut used = Vec::new();
+        for run_name in &fig.runs {
+            let run = figs.runs.resolve(run_name, args.profile)?;
+            for &alpha in &run.alpha {
+                if spec.alpha.as_ref().is_some_and(|a| !a.contains(&alpha)) {
+                    continue;
+                }
+                let job = simulate::job_for(&run, alpha, &args.data)?;
+                let k = (job.key.0.clone(), spec.homogeneity_threshold.to_bits());
+                if !cache.contains_key(&k) {
+                    let r = reduce::reduce_job(&job, &run, spec.homogeneity_threshold, args.allow_partial)?;
+                    report(&r);
+                    cache.insert(k.clone(), r);
+                }
+                let r = &cache[&k];
+                rows.extend(reduce::rows_for(spec, r));
+                used.push(k);
+            }
+        }
+        outputs.push((fig, spec, rows, used));
+    }
+    for (fig, spec, rows, used) in &outputs {
+        let stem = args.out.join(&spec.name);
+        let [csv, pq] = table::write_reduced(rows, &stem)?;
+        let meta = Meta {
+            table: &spec.name,
+            figure: &fig.name,
+            profile: args.profile.name(),
+            time_axis: match spec.time_axis {
+                TimeAxis::Boltzmann => "boltzmann: s = t v_s n sigma (measured v_s)",
+                TimeAxis::Enskog => "enskog: s = chi t v_s n sigma (collision-counted)",
+            },
+            jobs: used.iter().map(|k| &cache[k]).collect(),
+        };
+        let text = toml::to_string(&meta).context("serialising the reduce metadata")?;
+        let meta_path = stem.with_extension("meta.toml");
+        pipeline::atomic::write_bytes_atomic(&meta_path, text.as_bytes())
+            .with_context(|| format!("writing {}", meta_path.display()))?;
+        eprintln!("reduce: {}: {} rows -> {}, {}", fig.name, rows.len(), csv.display(), pq.display());
+    }
+    Ok(())
+}
+
+fn report(r: &JobReduction) {
+    let t = &r.transient;
+    let one = |n: &str| r.one_time.iter().find(|x| x.0 == n).map(|x| (x.1, x.2)).unwrap_or((f64::NAN, f64::NAN));
+    let (ts, ets) = one("T_s");
+    let (b22, eb22) = one("B22_0");
+    eprintln!(
+        "reduce: {} alpha {:.4}: {} of {} trajectories used ({} unstable, {} failed, {} missing); T_s = {:.6} +- {:.1e}, B22_0 = {:.4} +- {:.4}",
+        r.run,
+        r.alpha,
+        r.used,
+        r.planned,
+        r.unstable.len(),
+        r.failed,
+        r.planned - r.present - r.failed,
+        ts,
+        ets,
+        b22,
+        eb22
+    );
+    eprintln!(
+        "        transient {:.1}/lambda_2 = {:.2} s: start mismatch {:+.2e} -> expected residual {:+.1e}; window drift (T_1st - T_2nd)/T = {:+.2e} +- {:.1e} (z = {:+.2}) {}",
+        t.transient_relaxation_times,
+        t.transient_s,
+        t.start_mismatch,
+        t.expected_residual,
+        t.relative_drift,
+        t.stderr,
+        t.z,
+        if t.ok { "ok" } else { "NOT STATIONARY: lengthen transient_relaxation_times" }
+    );
+    let m = r.median_over_ideal;
+    eprintln!(
+        "        homogeneity: ensemble medians / ideal gas: density_x {:.2}, density_y {:.2}, velocity_profile {:.2}",
+        m[0], m[1], m[2]
+    );
+    for u in &r.unstable {
+        eprintln!(
+            "        excluded trajectory {}: {} window mean = {:.1} x the ensemble median (threshold {})",
+            u.index, u.mode, u.ratio, r.homogeneity_threshold
+        );
+    }
+}

@@ -1,0 +1,181 @@
+//! `simulate`: runs every trajectory the requested figures need that the
+//! cache `data/runs/` does not already hold.
+//!
+//!     simulate --profile quick                 # all figures
+//!     simulate --profile paper --figures fig1,fig5
+//!     simulate --profile paper --shard 3/8     # one job of a cluster array
+//!     simulate --profile paper --dry-run       # plan only
+//!
+//! Results do not depend on --threads or --shard: each trajectory's seed is
+//! a hash of (base seed, alpha, index).
+
+use anyhow::{Context, Result};
+use clap::Parser;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use pipeline::cache::Shard;
+use pipeline::config::{Figures, Profile};
+use pipeline::simulate::{self, Progress};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+#[derive(Parser, Debug)]
+#[command(about = "Simulate the runs the figures need (cached, resumable, shardable)")]
+struct Args {
+    /// Statistics profile.
+    #[arg(long, default_value = "paper")]
+    profile: Profile,
+    /// `all`, or comma-separated figure names.
+    #[arg(long, default_value = "all")]
+    figures: String,
+    /// Directory of the figure configs (with runs.toml).
+    #[arg(long, default_value = "figures")]
+    figures_dir: PathBuf,
+    /// Data directory (trajectories go to <data>/runs/<run-key>/).
+    #[arg(long, default_value = "data")]
+    data: PathBuf,
+    /// Run only shard K of M (trajectory indices i with i mod M = K - 1).
+    #[arg(long, default_value = "1/1")]
+    shard: Shard,
+    /// Worker threads (default: all cores). Does not change any result.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+    /// Print the plan and exit.
+    #[arg(long)]
+    dry_run: bool,
+}
+
+struct Bar {
+    pb: ProgressBar,
+    start: Instant,
+    collisions: AtomicU64,
+    trajectories: AtomicU64,
+    total_trajectories: u64,
+    last_ms: AtomicU64,
+}
+
+impl Bar {
+    fn refresh(&self) {
+        let secs = self.start.elapsed().as_secs_f64().max(1e-9);
+        let c = self.collisions.load(Ordering::Relaxed);
+        self.pb.set_message(format!(
+            "{}/{} traj, {:.2e} coll/s",
+            self.trajectories.load(Ordering::Relaxed),
+            self.total_trajectories,
+            c as f64 / secs
+        ));
+    }
+}
+
+impl Progress for Bar {
+    fn collisions(&self, delta: u64) {
+        self.collisions.fetch_add(delta, Ordering::Relaxed);
+        self.pb.inc(delta);
+        let ms = self.start.elapsed().as_millis() as u64;
+        let last = self.last_ms.load(Ordering::Relaxed);
+        if ms >= last + 250 && self.last_ms.compare_exchange(last, ms, Ordering::Relaxed, Ordering::Relaxed).is_ok() {
+            self.refresh();
+        }
+    }
+    fn trajectory_done(&self) {
+        self.trajectories.fetch_add(1, Ordering::Relaxed);
+        self.refresh();
+    }
+}
+
+fn main() -> Result<()> {
+    let args = Args::parse();
+    if let Some(n) = args.threads {
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
+    }
+    let figs = Figures::load(&args.figures_dir)?;
+    let sel: Vec<String> =
+        if args.figures == "all" { Vec::new() } else { args.figures.split(',').map(|s| s.trim().to_string()).collect() };
+    let chosen = figs.select(&sel)?;
+    let runs = figs.runs_for(&chosen, args.profile)?;
+    let jobs = simulate::plan(&runs, &args.data)?;
+    let (tasks, summary) = simulate::pending_tasks(&jobs, args.shard);
+
+    eprintln!(
+        "simulate: profile {}, figures {}, shard {}/{}: {} runs x alphas = {} jobs; trajectories: {} cached, {} failed earlier, {} to run{}",
+        args.profile.name(),
+        chosen.iter().map(|f| f.name.as_str()).collect::<Vec<_>>().join(","),
+        args.shard.k,
+        args.shard.m,
+        runs.len(),
+        jobs.len(),
+        summary.done,
+        summary.failed,
+        summary.pending,
+        if summary.other_shards > 0 { format!(", {} in other shards", summary.other_shards) } else { String::new() }
+    );
+    for j in &jobs {
+        let i = &j.manifest.info;
+        eprintln!(
+            "  {:<12} alpha {:.4}  N {:>5}  T_start {:.5}  transient {:.1} cpp = {:.2} s = {:.1}/lambda_2  window {:.0} cpp  dt {:.4}  -> {}",
+            j.run,
+            j.alpha,
+            j.spec.system.n_particles,
+            j.spec.system.initial_temperature,
+            j.spec.transient_collisions_per_particle,
+            i.transient_s,
+            i.transient_relaxation_times,
+            j.spec.measure_collisions_per_particle,
+            match j.spec.sample_every {
+                sim::SampleEvery::Time(dt) => dt,
+                sim::SampleEvery::CollisionsPerParticle(c) => c,
+            },
+            j.dir.display()
+        );
+    }
+    if args.dry_run || tasks.is_empty() {
+        return Ok(());
+    }
+
+    // Expected collisions: N/2 per collision per particle.
+    let expected: f64 = tasks
+        .iter()
+        .map(|t| {
+            let s = &jobs[t.job].spec;
+            s.system.n_particles as f64 / 2.0 * (s.transient_collisions_per_particle + s.measure_collisions_per_particle)
+        })
+        .sum();
+    let pb = if args.quiet {
+        ProgressBar::with_draw_target(Some(expected as u64), ProgressDrawTarget::hidden())
+    } else {
+        // Hidden automatically when stderr is not a terminal.
+        ProgressBar::with_draw_target(Some(expected as u64), ProgressDrawTarget::stderr())
+    };
+    pb.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {percent:>3}% {msg} ETA {eta}")
+            .context("progress template")?
+            .progress_chars("=> "),
+    );
+    let bar = Bar {
+        pb,
+        start: Instant::now(),
+        collisions: AtomicU64::new(0),
+        trajectories: AtomicU64::new(0),
+        total_trajectories: tasks.len() as u64,
+        last_ms: AtomicU64::new(0),
+    };
+    let out = simulate::execute(&jobs, &tasks, &bar)?;
+    bar.pb.finish_and_clear();
+    let secs = bar.start.elapsed().as_secs_f64();
+    eprintln!(
+        "simulate: {} trajectories written, {} failed, {:.3e} collisions in {:.1} s ({:.3e} collisions/s, {} threads)",
+        out.written,
+        out.failures.len(),
+        out.collisions as f64,
+        secs,
+        out.collisions as f64 / secs.max(1e-9),
+        rayon::current_num_threads()
+    );
+    for (j, i, msg) in &out.failures {
+        eprintln!("  FAILED {} alpha {} trajectory {}: {}", jobs[*j].run, jobs[*j].alpha, i, msg);
+    }
+    Ok(())
+}

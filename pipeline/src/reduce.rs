@@ -1,0 +1,335 @@
+//! The `reduce` stage: from the cached trajectories of each (run, alpha) to
+//! the tidy table `source,alpha,quantity,s,value,stderr,n_traj`.
+//!
+//! The statistics are the `stats` crate's ([`stats::usf`] for the paper's
+//! estimators, [`stats::jackknife`] over independent trajectories for the
+//! errors); this module selects trajectories, runs the checks and lays out
+//! the rows.
+//!
+//! - Unstable trajectories (see [`checks::unstable`]) and trajectories the
+//!   engine rejected are excluded; both counts are written as rows
+//!   `n_unstable` and `n_failed` next to the numbers.
+//! - Shards need no merging step: every shard writes into the same
+//!   content-addressed directory, and reduce reads trajectories
+//!   0..trajectories from it, refusing (unless `allow_partial`) if any is
+//!   missing.
+//! - Time axis: `s` is the paper's s = t v_s n sigma with the measured v_s
+//!   (`TimeAxis::Boltzmann`), or chi times that (`TimeAxis::Enskog`,
+//!   collision-counted), see [`crate::config::TimeAxis`].
+
+pub mod checks;
+
+use crate::cache::{self, TrajectoryState, trajectory_path};
+use crate::config::{ReducedSpec, RunDef, TimeAxis};
+use crate::quantity::{N_UNSTABLE, ReducedQuantity};
+use crate::simulate::{Job, rate_enhancement};
+use crate::table::{ReducedRow, TableError};
+use crate::trajectory_io::read_trajectory;
+use rayon::prelude::*;
+use serde::Serialize;
+use sim::SampleEvery;
+use stats::usf::{B_PAIRS, OneTime, SampleMoments, TwoTime};
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// Row with the number of trajectories the engine rejected.
+pub const N_FAILED: &str = "n_failed";
+
+#[derive(Debug, Error)]
+pub enum ReduceError {
+    #[error(
+        "run `{run}`, alpha = {alpha}: {missing} of {planned} trajectories missing in {dir} \
+         (run `simulate` for every shard, or pass --allow-partial)"
+    )]
+    Missing { run: String, alpha: f64, missing: u64, planned: u64, dir: PathBuf },
+    #[error(
+        "run `{run}`, alpha = {alpha}: only {usable} usable trajectories (need >= 2 for error bars); \
+         excluded as unstable (mode mean / ensemble median): {unstable}"
+    )]
+    TooFew { run: String, alpha: f64, usable: usize, unstable: String },
+    #[error("run `{run}`, alpha = {alpha}, trajectory {index}: {source}")]
+    Stats {
+        run: String,
+        alpha: f64,
+        index: u64,
+        #[source]
+        source: stats::StatsError,
+    },
+    #[error("run `{run}`, alpha = {alpha}: jackknife: {source}")]
+    Jackknife {
+        run: String,
+        alpha: f64,
+        #[source]
+        source: stats::StatsError,
+    },
+    #[error("run `{run}`, alpha = {alpha}: trajectory {index} has {samples} samples, fewer than the {needed} the longest lag needs")]
+    TooShort { run: String, alpha: f64, index: u64, samples: usize, needed: usize },
+    #[error(transparent)]
+    Table(#[from] TableError),
+}
+
+/// Stationarity of the measurement window: relative temperature drift
+/// between its first and second halves, pooled over trajectories.
+#[derive(Debug, Clone, Serialize)]
+pub struct TransientCheck {
+    /// (T_first - T_second) / T_s.
+    pub relative_drift: f64,
+    pub stderr: f64,
+    /// drift / stderr; |z| > 3 means the window is not stationary.
+    pub z: f64,
+    pub ok: bool,
+    /// Discarded transient, units of s and of 1/lambda_2.
+    pub transient_s: f64,
+    pub transient_relaxation_times: f64,
+    /// Start temperature (prediction) over the measured T_s, minus one.
+    pub start_mismatch: f64,
+    /// What is left of that mismatch after the transient if it relaxes with
+    /// lambda_2: start_mismatch * exp(-transient_relaxation_times).
+    pub expected_residual: f64,
+}
+
+/// An excluded trajectory.
+#[derive(Debug, Clone, Serialize)]
+pub struct Excluded {
+    pub index: u64,
+    pub mode: String,
+    /// Window mean of the mode over the ensemble median.
+    pub ratio: f64,
+}
+
+/// Everything reduced from one (run, alpha).
+#[derive(Debug, Clone, Serialize)]
+pub struct JobReduction {
+    pub run: String,
+    pub source: String,
+    pub alpha: f64,
+    pub key: String,
+    pub planned: u64,
+    pub present: u64,
+    pub failed: u64,
+    pub unstable: Vec<Excluded>,
+    pub used: u64,
+    pub homogeneity_threshold: f64,
+    /// Ensemble median of each mode's window mean over its ideal-gas value
+    /// (density x, density y, velocity profile): the enhancement common to
+    /// all trajectories, which the outlier test does not see.
+    pub median_over_ideal: [f64; 3],
+    /// (name, value, stderr) of the one-time quantities (stats' names).
+    #[serde(skip)]
+    pub one_time: Vec<(String, f64, f64)>,
+    /// Two-time results: (name, lag, value, stderr), and the lag grid in s
+    /// (Boltzmann axis).
+    #[serde(skip)]
+    pub two_time: Vec<(String, usize, f64, f64)>,
+    #[serde(skip)]
+    pub s_grid: Vec<f64>,
+    /// Collision-rate enhancement chi (Enskog axis = chi * s).
+    pub chi: f64,
+    pub transient: TransientCheck,
+}
+
+/// What one usable trajectory contributes.
+struct Contribution {
+    index: u64,
+    one: Vec<f64>,
+    two: Option<Vec<f64>>,
+    halves: Vec<f64>,
+    modes: [f64; 3],
+}
+
+/// Reduces one (run, alpha). Trajectories are read in parallel but pooled
+/// in index order, so the result does not depend on the thread count.
+pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) -> Result<JobReduction, ReduceError> {
+    let (name, alpha) = (run.name.clone(), job.alpha);
+    let mut done = Vec::new();
+    let mut failed = 0;
+    let mut missing = 0;
+    for i in 0..job.trajectories {
+        match cache::trajectory_state(&job.dir, i) {
+            TrajectoryState::Done => done.push(i),
+            TrajectoryState::Failed => failed += 1,
+            TrajectoryState::Pending => missing += 1,
+        }
+    }
+    if missing > 0 && !allow_partial {
+        return Err(ReduceError::Missing { run: name, alpha, missing, planned: job.trajectories, dir: job.dir.clone() });
+    }
+    let dt = match job.spec.sample_every {
+        SampleEvery::Time(dt) => dt,
+        SampleEvery::CollisionsPerParticle(_) => unreachable!("simulate samples on a time grid"),
+    };
+    let two = run.max_lag_s.map(|lag| TwoTime {
+        pairs: vec![0, 3], // B22, B33
+        max_lag: (lag / run.sample_every_s).round() as usize,
+        dt,
+        density: run.density,
+    });
+    let n_particles = run.n_particles;
+    let contributions: Vec<Contribution> = done
+        .par_iter()
+        .map(|&index| -> Result<Contribution, ReduceError> {
+            let (tr, _) = read_trajectory(&trajectory_path(&job.dir, index))?;
+            let serr = |source| ReduceError::Stats { run: run.name.clone(), alpha, index, source };
+            let moments: Vec<SampleMoments> = tr.samples.iter().map(|s| SampleMoments(s.moments.to_array())).collect();
+            let one = OneTime.accumulate(&moments).map_err(serr)?;
+            let two = match &two {
+                Some(tt) => {
+                    if tr.samples.len() < 2 * (tt.max_lag + 1) {
+                        return Err(ReduceError::TooShort {
+                            run: run.name.clone(),
+                            alpha,
+                            index,
+                            samples: tr.samples.len(),
+                            needed: 2 * (tt.max_lag + 1),
+                        });
+                    }
+                    let times: Vec<f64> = tr.samples.iter().map(|s| s.time).collect();
+                    tt.check_grid(&times, 1e-6).map_err(serr)?;
+                    Some(tt.accumulate(&moments).map_err(serr)?)
+                }
+                None => None,
+            };
+            Ok(Contribution {
+                index,
+                one,
+                two,
+                halves: checks::half_window_totals(&tr.samples),
+                modes: checks::mode_means(&tr.samples),
+            })
+        })
+        .collect::<Result<_, _>>()?;
+
+    let modes: Vec<[f64; 3]> = contributions.iter().map(|c| c.modes).collect();
+    let flags = checks::unstable(&modes, threshold);
+    let unstable: Vec<Excluded> = contributions
+        .iter()
+        .zip(&flags)
+        .filter_map(|(c, f)| f.map(|(mode, ratio)| Excluded { index: c.index, mode: mode.to_string(), ratio }))
+        .collect();
+    let usable: Vec<&Contribution> =
+        contributions.iter().zip(&flags).filter(|(_, f)| f.is_none()).map(|(c, _)| c).collect();
+    let ideal = checks::ideal_mode_means(n_particles);
+    let med = checks::ensemble_medians(&modes);
+    let median_over_ideal: [f64; 3] = std::array::from_fn(|k| med[k] / ideal[k]);
+    if usable.len() < 2 {
+        let unstable = unstable.iter().map(|u| format!("#{} ({} = {:.1} x median)", u.index, u.mode, u.ratio)).collect::<Vec<_>>().join(", ");
+        return Err(ReduceError::TooFew { run: name, alpha, usable: usable.len(), unstable });
+    }
+    let jerr = |source| ReduceError::Jackknife { run: run.name.clone(), alpha, source };
+
+    // One-time: stats' estimates plus v_s = sqrt(2 T_s), jackknifed as such.
+    let one_totals: Vec<Vec<f64>> = usable.iter().map(|c| c.one.clone()).collect();
+    let one_est = |t: &[f64]| {
+        let mut e = OneTime.estimate(t);
+        e.push((2.0 * e[0]).sqrt());
+        e
+    };
+    let jk = stats::jackknife(&one_totals, None, &one_est).map_err(jerr)?;
+    let mut names = OneTime::names();
+    names.push("v_s".to_string());
+    let one_time: Vec<(String, f64, f64)> =
+        names.into_iter().zip(jk.value.iter().zip(&jk.stderr)).map(|(n, (&v, &e))| (n, v, e)).collect();
+    let t_s = jk.value[0];
+
+    let (two_time, s_grid) = match &two {
+        Some(tt) => {
+            let totals: Vec<Vec<f64>> = usable.iter().map(|c| c.two.clone().expect("two-time run")).collect();
+            let est = |t: &[f64]| tt.estimate(t);
+            let jk = stats::jackknife(&totals, None, &est).map_err(jerr)?;
+            let names = tt.names();
+            let mut rows = Vec::new();
+            let mut s = Vec::new();
+            for ((n, l), (&v, &e)) in names.into_iter().zip(jk.value.iter().zip(&jk.stderr)) {
+                if n == "s" {
+                    s.push(v);
+                } else {
+                    rows.push((n, l, v, e));
+                }
+            }
+            (rows, s)
+        }
+        None => (Vec::new(), Vec::new()),
+    };
+
+    let halves: Vec<Vec<f64>> = usable.iter().map(|c| c.halves.clone()).collect();
+    let drift = stats::jackknife(&halves, None, &|t: &[f64]| vec![checks::relative_drift(t)]).map_err(jerr)?;
+    let (d, e) = (drift.value[0], drift.stderr[0]);
+    let z = if e > 0.0 { d / e } else { 0.0 };
+    let start_mismatch = job.spec.system.initial_temperature / t_s - 1.0;
+    let transient = TransientCheck {
+        relative_drift: d,
+        stderr: e,
+        z,
+        ok: z.abs() <= 3.0,
+        transient_s: job.manifest.info.transient_s,
+        transient_relaxation_times: run.transient_relaxation_times,
+        start_mismatch,
+        expected_residual: start_mismatch * (-run.transient_relaxation_times).exp(),
+    };
+
+    Ok(JobReduction {
+        run: name,
+        source: run.source.clone(),
+        alpha,
+        key: job.key.0.clone(),
+        planned: job.trajectories,
+        present: done.len() as u64,
+        failed,
+        unstable,
+        used: usable.len() as u64,
+        homogeneity_threshold: threshold,
+        median_over_ideal,
+        one_time,
+        two_time,
+        s_grid,
+        chi: rate_enhancement(run),
+        transient,
+    })
+}
+
+/// Rows of a figure's reduced table from one job's reduction.
+pub fn rows_for(spec: &ReducedSpec, r: &JobReduction) -> Vec<ReducedRow> {
+    let n_traj = r.used as i64;
+    let row = |quantity: &str, s: Option<f64>, value: f64, stderr: Option<f64>, n_traj: i64| ReducedRow {
+        source: r.source.clone(),
+        alpha: r.alpha,
+        quantity: quantity.to_string(),
+        s,
+        value,
+        stderr,
+        n_traj,
+    };
+    let one = |name: &str| r.one_time.iter().find(|x| x.0 == name).map(|x| (x.1, x.2));
+    let mut rows = Vec::new();
+    for name in ["T_s", "v_s"] {
+        if let Some((v, e)) = one(name) {
+            rows.push(row(name, None, v, Some(e), n_traj));
+        }
+    }
+    for &q in &spec.quantities {
+        match q {
+            ReducedQuantity::Ts | ReducedQuantity::Vs => {}
+            ReducedQuantity::B0(..) | ReducedQuantity::Moment(_) => {
+                let (v, e) = one(q.name()).expect("stats::usf::OneTime estimates every one-time quantity");
+                rows.push(row(q.name(), None, v, Some(e), n_traj));
+            }
+            ReducedQuantity::Bs(_) | ReducedQuantity::BsNorm(_) => {
+                let scale = match spec.time_axis {
+                    TimeAxis::Boltzmann => 1.0,
+                    TimeAxis::Enskog => r.chi,
+                };
+                for (n, l, v, e) in r.two_time.iter().filter(|x| x.0 == q.name()) {
+                    rows.push(row(n, Some(r.s_grid[*l] * scale), *v, Some(*e), n_traj));
+                }
+            }
+        }
+    }
+    rows.push(row(N_UNSTABLE, None, r.unstable.len() as f64, None, (r.present) as i64));
+    rows.push(row(N_FAILED, None, r.failed as f64, None, r.planned as i64));
+    rows
+}
+
+/// The B pairs stats computes, by paper name (for consistency tests).
+pub fn stats_pair_names() -> Vec<&'static str> {
+    B_PAIRS.iter().map(|p| p.2).collect()
+}

@@ -1,0 +1,89 @@
+//! HTML escaping and the page shell: one file, no external resources, journal-like typography.
+
+pub fn text(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+pub fn attr(s: &str) -> String {
+    text(s).replace('"', "&quot;")
+}
+
+/// Removes blank lines, so that a block of generated HTML stays one CommonMark HTML block.
+pub fn block(s: &str) -> String {
+    let body: Vec<&str> = s.lines().filter(|l| !l.trim().is_empty()).collect();
+    format!("\n\n{}\n\n", body.join("\n"))
+}
+
+pub fn warning_box(items: &[String]) -> String {
+    if items.is_empty() {
+        return String::new();
+    }
+    let li: String = items.iter().map(|w| format!("<li>{}</li>", text(w))).collect();
+    format!(
+        "<div class=\"warning\" role=\"alert\"><strong>Incomplete report (rendered with --allow-missing).</strong> \
+         The following inputs were missing; the numbers and verdicts that need them are absent:<ul>{li}</ul></div>"
+    )
+}
+
+pub fn page(title: &str, toc: &[(String, String)], body: &str, warnings: &str) -> String {
+    let toc_items: String =
+        toc.iter().map(|(id, t)| format!("<li><a href=\"#{}\">{}</a></li>", attr(id), text(t))).collect();
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+         <title>{}</title>\n<style>\n{CSS}</style>\n</head>\n<body>\n<main>\n{warnings}\n\
+         <nav class=\"toc\"><h2 class=\"toc-title\">Contents</h2><ol>{toc_items}</ol></nav>\n{body}\n</main>\n</body>\n</html>\n",
+        text(title)
+    )
+}
+
+pub const CSS: &str = r#"
+:root { --ink: #1a1a1a; --muted: #5a5a5a; --rule: #1a1a1a; --light: #e6e6e6;
+        --ok: #1b6e32; --mid: #8a5a00; --bad: #a4161a; --warn-bg: #fff4e5; }
+html { font-size: 17px; }
+body { margin: 0; color: var(--ink); background: #fff;
+       font-family: "Charter", "Bitstream Charter", "Iowan Old Style", "Palatino Linotype", Palatino, Georgia, serif;
+       line-height: 1.5; font-kerning: normal; text-rendering: optimizeLegibility; }
+main { max-width: 46rem; margin: 0 auto; padding: 2.5rem 1.25rem 4rem; counter-reset: sec; }
+h1 { font-size: 1.7rem; line-height: 1.2; text-align: center; margin: 0.5rem 0 0.3rem; font-weight: 600; }
+h1 + p { text-align: center; color: var(--muted); margin-top: 0; }
+h2 { font-size: 1.25rem; margin: 2.4rem 0 0.6rem; font-weight: 600; counter-increment: sec; counter-reset: sub; }
+h2:not(.toc-title)::before { content: counter(sec) ".\2002"; }
+h3 { font-size: 1.05rem; margin: 1.6rem 0 0.4rem; font-style: italic; font-weight: 600; counter-increment: sub; }
+h2 + h3, main > h3 { }
+p { text-align: justify; hyphens: auto; margin: 0.6rem 0; }
+a { color: #1f4e8c; text-decoration: none; } a:hover { text-decoration: underline; }
+code, pre { font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-size: 0.82em; }
+pre { background: #f6f6f4; border-left: 3px solid var(--light); padding: 0.6rem 0.8rem; overflow-x: auto; line-height: 1.35; }
+.abstract { margin: 1.2rem 2rem; font-size: 0.93rem; }
+nav.toc { font-size: 0.9rem; margin: 1.5rem 0 2rem; border-top: 1px solid var(--rule); border-bottom: 1px solid var(--rule); padding: 0.3rem 0 0.6rem; }
+nav.toc h2 { font-size: 0.9rem; margin: 0.4rem 0; text-transform: uppercase; letter-spacing: 0.08em; counter-increment: none; }
+nav.toc ol { margin: 0; padding-left: 1.4rem; columns: 2; }
+figure.fig { margin: 1.6rem 0; text-align: center; }
+figure.fig img { max-width: 100%; height: auto; }
+figcaption { font-size: 0.88rem; text-align: justify; margin-top: 0.4rem; line-height: 1.4; }
+figcaption .files { color: var(--muted); }
+details { font-size: 0.85rem; margin: 0.4rem 0; } summary { cursor: pointer; color: var(--muted); }
+table { border-collapse: collapse; margin: 0.8rem auto; font-size: 0.84rem; font-variant-numeric: tabular-nums lining-nums; }
+table caption { caption-side: top; font-size: 0.86rem; text-align: left; padding-bottom: 0.3rem; }
+thead tr:first-child th { border-top: 1.5px solid var(--rule); }
+thead tr:last-child th { border-bottom: 0.8px solid var(--rule); }
+tbody tr:last-child td { border-bottom: 1.5px solid var(--rule); }
+th, td { padding: 0.18rem 0.55rem; text-align: right; white-space: nowrap; }
+th { font-weight: 600; } td.l, th.l { text-align: left; }
+td.z-bad { color: var(--bad); font-weight: 600; } td.z-ok { color: var(--ok); }
+.pm { color: var(--muted); }
+.verdict { border-left: 4px solid var(--light); padding: 0.3rem 0.9rem; margin: 0.8rem 0; font-size: 0.92rem; background: #fafaf8; }
+.verdict ul { margin: 0.2rem 0; padding-left: 1.2rem; }
+.badge { display: inline-block; padding: 0 0.45em; border-radius: 3px; font-size: 0.8rem; font-weight: 600;
+         letter-spacing: 0.03em; text-transform: uppercase; color: #fff; }
+.badge.agrees { background: var(--ok); } .badge.partial { background: var(--mid); } .badge.disagrees { background: var(--bad); }
+.badge.nodata { background: var(--muted); }
+.claim-ok { color: var(--ok); } .claim-no { color: var(--bad); font-weight: 600; }
+.warning { background: var(--warn-bg); border: 2px solid var(--mid); padding: 0.6rem 1rem; margin: 1rem 0; font-size: 0.9rem; }
+.missing { background: var(--warn-bg); border: 1px dashed var(--mid); padding: 0.4rem 0.8rem; font-size: 0.88rem; }
+.hash { font-family: "DejaVu Sans Mono", monospace; font-size: 0.72rem; }
+.appendix { font-size: 0.9rem; }
+blockquote { margin: 0.6rem 1.5rem; color: #333; font-size: 0.95rem; }
+@media print { main { max-width: none; } a { color: inherit; } nav.toc ol { columns: 2; } figure, table { break-inside: avoid; } }
+"#;

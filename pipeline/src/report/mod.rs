@@ -1,0 +1,66 @@
+//! The literate reproduction report (issue 7): `paper/report.md`, a Markdown file with
+//! `{{…}}` directives (documented in `paper/README.md`), rendered from the pipeline's own tables
+//! and figures into one self-contained HTML page, and the checker that reads that page back.
+//!
+//! - [`directive`]: the placeholder syntax;
+//! - [`render`]: directives → HTML from `data/theory`, `data/reduced`, `figures/out`; Markdown → page;
+//! - [`compare`]: MD against theory, z-scores and the verdict rule;
+//! - [`numbers`]: every number as a tagged `<span>` stating its source and decimals;
+//! - [`check`]: the page read back and compared with the tables;
+//! - [`provenance`]: git, config hashes, machine, stage timings.
+
+pub mod base64;
+pub mod check;
+pub mod compare;
+pub mod directive;
+pub mod html;
+pub mod names;
+pub mod numbers;
+pub mod provenance;
+pub mod render;
+
+use crate::config::Profile;
+use std::path::PathBuf;
+
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error("{path}: {source}")]
+    Io { path: PathBuf, source: std::io::Error },
+    #[error("{0}")]
+    Input(String),
+    #[error("{0}")]
+    Template(String),
+    #[error("missing inputs (rerun with --allow-missing to render a page that says so):\n  {}", .0.join("\n  "))]
+    Missing(Vec<String>),
+}
+
+/// Where the report's inputs are; all paths as they should appear in the page (relative keeps it portable).
+#[derive(Debug, Clone)]
+pub struct Options {
+    pub src: PathBuf,
+    pub errata: PathBuf,
+    pub data: PathBuf,
+    pub figures_dir: PathBuf,
+    pub figures_out: PathBuf,
+    pub profile: Profile,
+    pub allow_missing: bool,
+    /// The git checkout whose commit is recorded.
+    pub repo: PathBuf,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            src: "paper/report.md".into(),
+            errata: "paper/errata.md".into(),
+            data: "data".into(),
+            figures_dir: "figures".into(),
+            figures_out: "figures/out".into(),
+            profile: Profile::Paper,
+            allow_missing: false,
+            repo: ".".into(),
+        }
+    }
+}
+
+pub use render::{Page, render};

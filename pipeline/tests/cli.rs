@@ -1,0 +1,260 @@
+//! The stage binaries end to end: `predict` both ways, bad input writes
+//! nothing, and a tiny simulate -> reduce run on the DSMC engine (resumed,
+//! sharded and reduced).
+
+use pipeline::table::{read_reduced, read_theory};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Scratch {
+        let d = std::env::temp_dir().join(format!("usf-cli-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        Scratch(d)
+    }
+    fn path(&self, p: &str) -> PathBuf {
+        self.0.join(p)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn run(bin: &str, args: &[&str], cwd: &Path) -> Output {
+    Command::new(bin).args(args).current_dir(cwd).output().expect("binary runs")
+}
+
+fn files_under(d: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    if let Ok(rd) = std::fs::read_dir(d) {
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                out.extend(files_under(&p));
+            } else {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+const PREDICT: &str = env!("CARGO_BIN_EXE_predict");
+const SIMULATE: &str = env!("CARGO_BIN_EXE_simulate");
+const REDUCE: &str = env!("CARGO_BIN_EXE_reduce");
+
+#[test]
+fn predict_stdout_matches_the_library() {
+    let d = Scratch::new("stdout");
+    let out = run(PREDICT, &["--alpha", "0.5,0.8,0.9", "--routes", "exact", "--quantities", "B22_0,c4"], &d.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("route,alpha,quantity,s,value"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 6);
+    let cond = theory::Conditions::default();
+    for r in &rows {
+        assert_eq!(r[0], "exact");
+        assert_eq!(r[3], "", "one-time s is empty");
+        let alpha: f64 = r[1].parse().unwrap();
+        let q = theory::Quantity::from_name(r[2]).unwrap();
+        let want = theory::evaluate(theory::Route::Exact, alpha, q, None, &cond).unwrap().unwrap();
+        let got: f64 = r[4].parse().unwrap();
+        assert_eq!(got, want, "CSV must carry the full f64");
+    }
+    assert!(files_under(&d.0).is_empty(), "stdout mode writes no file");
+}
+
+#[test]
+fn predict_rejects_bad_input_and_writes_nothing() {
+    let d = Scratch::new("bad");
+    for (args, needles) in [
+        (vec!["--alpha", "0.5,1.5"], vec!["--alpha[1]", "(0, 1]"]),
+        (vec!["--alpha", "0.5", "--routes", "exact,fast"], vec!["--routes[1]", "paper, exact, printed"]),
+        (vec!["--alpha", "0.5", "--quantities", "B22"], vec!["--quantities[0]", "B22_0"]),
+        (vec!["--alpha", "0.5", "--quantities", "B22_s"], vec!["--s", "s grid"]),
+    ] {
+        let out = run(PREDICT, &args, &d.0);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?}");
+        for n in needles {
+            assert!(err.contains(n), "{args:?}: `{n}` not in {err}");
+        }
+        assert!(out.stdout.is_empty());
+    }
+    let cfg = d.path("t.toml");
+    std::fs::write(&cfg, "routes = [\"exact\"]\nquantities = [\"c4\"]\nalpha = []\n").unwrap();
+    let out = run(PREDICT, &["--config", cfg.to_str().unwrap(), "--out", "theory"], &d.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(err.contains("t.toml") && err.contains("`alpha`") && err.contains("non-empty"), "{err}");
+    assert!(!d.path("theory").exists(), "a bad config writes nothing");
+}
+
+#[test]
+fn predict_config_writes_csv_and_parquet() {
+    let d = Scratch::new("config");
+    let cfg = d.path("curves.toml");
+    std::fs::write(
+        &cfg,
+        "routes = [\"paper\", \"exact\"]\nquantities = [\"B22_s_norm\", \"lambda2\"]\nalpha = [0.8, 0.9]\ns = { from = 0, to = 4, steps = 5 }\n",
+    )
+    .unwrap();
+    let out = run(PREDICT, &["--config", cfg.to_str().unwrap(), "--out", "theory"], &d.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = read_theory(&d.path("theory/curves.csv")).unwrap();
+    let pq = read_theory(&d.path("theory/curves.parquet")).unwrap();
+    assert_eq!(csv, pq);
+    // 2 routes x (2 alphas x 5 s + 2 alphas x 1).
+    assert_eq!(csv.len(), 2 * (10 + 2));
+    for r in csv.iter().filter(|r| r.quantity == "B22_s_norm" && r.s == Some(0.0)) {
+        assert!((r.value - 1.0).abs() < 1e-12, "normalised at s = 0: {r:?}");
+    }
+}
+
+const TINY_RUNS: &str = r#"
+[runs.scan]
+engine = "dsmc"
+n_particles = 200
+density = 0.02
+shear_rate = 6.32e-3
+alpha = [0.7, 0.9]
+base_seed = 11
+trajectories = 4
+transient_relaxation_times = 3.0
+measure_collisions_per_particle = 40
+sample_every_s = 0.5
+
+[runs.tt]
+engine = "dsmc"
+n_particles = 200
+density = 0.02
+shear_rate = 6.32e-3
+alpha = [0.9]
+base_seed = 12
+trajectories = 3
+transient_relaxation_times = 3.0
+measure_collisions_per_particle = 40
+sample_every_s = 0.2
+max_lag_s = 2.0
+"#;
+
+const TINY_FIG1: &str = r#"
+runs = ["scan"]
+[reduced]
+quantities = ["B22_0", "B33_0", "c4"]
+[plot]
+"#;
+
+const TINY_FIG5: &str = r#"
+runs = ["tt"]
+[reduced]
+quantities = ["B22_s", "B22_s_norm", "B33_s_norm"]
+"#;
+
+#[test]
+fn simulate_resume_shard_and_reduce_on_dsmc() {
+    let d = Scratch::new("e2e");
+    std::fs::create_dir_all(d.path("figs")).unwrap();
+    std::fs::write(d.path("figs/runs.toml"), TINY_RUNS).unwrap();
+    std::fs::write(d.path("figs/fig1.toml"), TINY_FIG1).unwrap();
+    std::fs::write(d.path("figs/fig5.toml"), TINY_FIG5).unwrap();
+    let common = ["--figures-dir", "figs", "--profile", "quick"];
+
+    // Full run with 2 threads.
+    let mut a = common.to_vec();
+    a.extend(["--data", "full", "--threads", "2"]);
+    let out = run(SIMULATE, &a, &d.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let trajs: Vec<_> = files_under(&d.path("full/runs")).into_iter().filter(|p| p.extension().is_some_and(|e| e == "parquet")).collect();
+    assert_eq!(trajs.len(), 2 * 4 + 3);
+
+    // Resume: nothing left to run.
+    let out = run(SIMULATE, &a, &d.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && err.contains("11 cached") && err.contains("0 to run"), "{err}");
+
+    // Two shards with one thread each into another cache: same trajectories.
+    for k in ["1/2", "2/2"] {
+        let mut s = common.to_vec();
+        s.extend(["--data", "sharded", "--threads", "1", "--shard", k]);
+        let out = run(SIMULATE, &s, &d.0);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    }
+    for p in &trajs {
+        let rel = p.strip_prefix(d.path("full")).unwrap();
+        let q = d.path("sharded").join(rel);
+        let (ta, ia) = pipeline::trajectory_io::read_trajectory(p).unwrap();
+        let (tb, ib) = pipeline::trajectory_io::read_trajectory(&q).unwrap();
+        assert_eq!(ia, ib);
+        assert_eq!(ta, tb, "{rel:?} depends on threads or shards");
+    }
+
+    // Reduce; a partial cache is refused.
+    let mut r = common.to_vec();
+    r.extend(["--data", "full", "--out", "reduced"]);
+    let out = run(REDUCE, &r, &d.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let rows = read_reduced(&d.path("reduced/fig1.parquet")).unwrap();
+    assert_eq!(rows, read_reduced(&d.path("reduced/fig1.csv")).unwrap());
+    for alpha in [0.7, 0.9] {
+        let get = |q: &str| rows.iter().find(|x| x.alpha == alpha && x.quantity == q).unwrap_or_else(|| panic!("{q}"));
+        let b22 = get("B22_0");
+        assert_eq!((b22.source.as_str(), b22.n_traj), ("dsmc", 4));
+        assert!(b22.value.is_finite() && b22.value > 0.0 && b22.stderr.unwrap() > 0.0, "{b22:?}");
+        assert!(get("c4").value > 1.0);
+        assert_eq!(get("n_unstable").value, 0.0, "DSMC is homogeneous");
+        assert_eq!(get("n_failed").value, 0.0);
+        // Independent route: pool the raw samples here and recompute T_s and
+        // B22_0 = Var(sum c^2) / N directly.
+        let dir = std::fs::read_dir(d.path("full/runs"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| {
+                let m = pipeline::cache::read_manifest(p).unwrap();
+                m.spec.system.alpha == alpha && m.info.run == "scan"
+            })
+            .unwrap();
+        let (mut n, mut sx, mut sxx, mut count) = (0.0, 0.0, 0.0, 0.0);
+        for i in 0..4 {
+            let (tr, _) = pipeline::trajectory_io::read_trajectory(&pipeline::cache::trajectory_path(&dir, i)).unwrap();
+            for smp in &tr.samples {
+                n += 1.0;
+                sx += smp.moments.v2;
+                sxx += smp.moments.v2 * smp.moments.v2;
+                count += smp.moments.count;
+            }
+        }
+        let particles = count / n;
+        let vs2 = sx / count;
+        let t_direct = vs2 / 2.0;
+        let b22_direct = (sxx / n - (sx / n).powi(2)) / (particles * vs2 * vs2);
+        let ts = get("T_s");
+        assert!((ts.value / t_direct - 1.0).abs() < 1e-12, "{ts:?} vs {t_direct}");
+        assert!((b22.value / b22_direct - 1.0).abs() < 1e-9, "{b22:?} vs {b22_direct}");
+        // Units sanity: DSMC solves the Boltzmann equation, whose T_s the
+        // theory's Grad-type steady state gives to ~10% at alpha = 0.7.
+        let t_theory = theory::steady_temperature(alpha, &theory::Conditions::default()).unwrap();
+        assert!((ts.value / t_theory - 1.0).abs() < 0.25, "{ts:?} vs {t_theory}");
+    }
+    let rows = read_reduced(&d.path("reduced/fig5.parquet")).unwrap();
+    let norm: Vec<_> = rows.iter().filter(|x| x.quantity == "B22_s_norm").collect();
+    assert_eq!(norm.len(), 11, "lags 0..=2.0/0.2");
+    assert_eq!(norm[0].s, Some(0.0));
+    assert!((norm[0].value - 1.0).abs() < 1e-12);
+    assert!(norm.windows(2).all(|w| w[1].s > w[0].s));
+    assert!(d.path("reduced/fig5.meta.toml").is_file());
+
+    std::fs::remove_file(&trajs[0]).unwrap();
+    let out = run(REDUCE, &r, &d.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("missing"), "{err}");
+}

@@ -1,0 +1,261 @@
+//! The report on synthetic tables and figures in a temporary directory (the real configs and
+//! `paper/report.md`, made-up numbers whose z-scores are known), so it runs without the pipeline's
+//! output. Every check of `report::check` must pass on the page, and fail once the page or a
+//! table is tampered with.
+
+use pipeline::config::{Figures, Profile};
+use pipeline::report::{self, Options, ReportError, check};
+use pipeline::table::{self, ReducedRow, TheoryRow};
+use std::path::{Path, PathBuf};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("workspace root").to_path_buf()
+}
+
+fn route_k(route: &str) -> f64 {
+    match route {
+        "paper" => 1.0,
+        "exact" => 1.1,
+        "printed" => 1.4,
+        _ => 2.0,
+    }
+}
+
+fn qhash(q: &str) -> f64 {
+    q.bytes().map(f64::from).sum::<f64>() % 7.0
+}
+
+/// Synthetic theory: smooth in alpha and s, different for each route.
+fn theory_value(route: &str, q: &str, alpha: f64, s: Option<f64>) -> f64 {
+    let k = route_k(route);
+    match s {
+        None => 1.0 + 0.1 * qhash(q) + k * (1.0 - alpha),
+        Some(s) => {
+            let rate = 0.2 + 0.05 * qhash(q) + 0.02 * k;
+            let amp = if q.ends_with("_norm") { 1.0 } else { 1.3 };
+            amp * (-rate * s).exp()
+        }
+    }
+}
+
+/// The z-score the synthetic MD is given against the `paper` route.
+fn target_z(q: &str, alpha: f64, i: usize) -> f64 {
+    match q {
+        "c4" | "c2cy2" => 6.0,                             // far off everywhere: disagrees
+        "B24_0" if alpha < 0.8 => 5.0,                    // off at strong inelasticity: partial
+        _ => 0.9 * ((i as f64) * 1.7).sin(),              // within noise: agrees
+    }
+}
+
+struct Fixture {
+    dir: PathBuf,
+    opts: Options,
+}
+
+impl Drop for Fixture {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
+
+fn fixture(name: &str) -> Fixture {
+    let dir = std::env::temp_dir().join(format!("usf-report-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let figdir = dir.join("figures");
+    std::fs::create_dir_all(&figdir).unwrap();
+    for e in std::fs::read_dir(repo().join("figures")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            std::fs::copy(&p, figdir.join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    let figs = Figures::load(&figdir).unwrap();
+    let out = dir.join("figures/out");
+    std::fs::create_dir_all(&out).unwrap();
+    for f in &figs.figures {
+        if let Some(t) = &f.theory {
+            let mut rows = Vec::new();
+            for r in &t.routes {
+                for q in &t.quantities {
+                    for &a in &t.alpha {
+                        let ss: Vec<Option<f64>> = if q.needs_time() { t.s.iter().map(|&s| Some(s)).collect() } else { vec![None] };
+                        for s in ss {
+                            rows.push(TheoryRow { route: r.name().into(), alpha: a, quantity: q.name().into(), s, value: theory_value(r.name(), q.name(), a, s) });
+                        }
+                    }
+                }
+            }
+            table::write_theory(&rows, &dir.join("data/theory").join(&t.name)).unwrap();
+        }
+        if let Some(spec) = &f.reduced {
+            let mut rows = Vec::new();
+            for run in &f.runs {
+                let run = figs.runs.resolve(run, Profile::Quick).unwrap();
+                for (i, &a) in run.alpha.iter().enumerate() {
+                    if spec.alpha.as_ref().is_some_and(|l| !l.iter().any(|x| (x - a).abs() < 1e-12)) {
+                        continue;
+                    }
+                    for q in &spec.quantities {
+                        let q = q.name();
+                        let e = 0.01;
+                        if q.contains("_s") {
+                            // an irregular lag grid (measured v_s), one lag beyond the theory's s range
+                            for l in 0..=242 {
+                                let s = l as f64 * 0.1037;
+                                let (v, err) = if l == 0 && q.ends_with("_norm") { (1.0, 0.0) } else { (theory_value("paper", q, a, Some(s)) + target_z(q, a, l) * e, e) };
+                                rows.push(ReducedRow { source: "md".into(), alpha: a, quantity: q.into(), s: Some(s), value: v, stderr: Some(err), n_traj: 16 });
+                            }
+                        } else {
+                            let v = theory_value("paper", q, a, None) + target_z(q, a, i) * e;
+                            rows.push(ReducedRow { source: "md".into(), alpha: a, quantity: q.into(), s: None, value: v, stderr: Some(e), n_traj: 16 });
+                        }
+                    }
+                    rows.push(ReducedRow { source: "md".into(), alpha: a, quantity: "n_unstable".into(), s: None, value: (i % 2) as f64, stderr: None, n_traj: 16 });
+                }
+            }
+            table::write_reduced(&rows, &dir.join("data/reduced").join(&spec.name)).unwrap();
+        }
+        let svg = format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"10\" height=\"10\"><title>{}</title><rect width=\"10\" height=\"10\"/></svg>", f.name);
+        std::fs::write(out.join(format!("{}.svg", f.name)), svg).unwrap();
+        std::fs::write(out.join(format!("{}.csv", f.name)), "series,x,y,yerr\na/md:q,0.8,1.0,0.01\n").unwrap();
+        std::fs::write(out.join(format!("{}.caption.md", f.name)), format!("# {}: synthetic\n\nCaption.\n", f.name)).unwrap();
+    }
+    std::fs::create_dir_all(dir.join("data/provenance")).unwrap();
+    std::fs::write(dir.join("data/provenance/timings.tsv"), "predict\t3.5\t0\nsimulate-paper\t612.25\t0\nreduce-paper\t40\t0\nsimulate-paper\t598.5\t0\n").unwrap();
+    let opts = Options {
+        src: repo().join("paper/report.md"),
+        errata: repo().join("paper/errata.md"),
+        data: dir.join("data"),
+        figures_dir: figdir,
+        figures_out: out,
+        profile: Profile::Quick,
+        allow_missing: false,
+        repo: dir.clone(),
+    };
+    Fixture { dir, opts }
+}
+
+/// The verdict (`data-verdict`) of the `<li data-kind="verdict" …>` comparing q with route's tq.
+fn verdict_of(html: &str, q: &str, tq: &str, route: &str) -> String {
+    let needle = format!("data-q=\"{q}\" data-tq=\"{tq}\" data-route=\"{route}\"");
+    let tag = html
+        .match_indices("<li data-kind=\"verdict\"")
+        .map(|(i, _)| &html[i..i + html[i..].find('>').unwrap()])
+        .find(|t| t.contains(&needle))
+        .unwrap_or_else(|| panic!("no verdict for {needle}"));
+    let v = tag.find("data-verdict=\"").unwrap() + 14;
+    tag[v..v + tag[v..].find('"').unwrap()].to_string()
+}
+
+#[test]
+fn synthetic_report_renders_and_passes_its_own_check() {
+    let fx = fixture("ok");
+    let page = report::render(&fx.opts).unwrap();
+    let html = &page.html;
+    assert!(page.missing.is_empty());
+    assert_eq!(
+        page.sections,
+        [
+            "How to read this report",
+            "The system and the statistics",
+            "Theory: equations, routes and errata",
+            "Figure 1: B₂₂(0) against α",
+            "Figure 2: the other elements of B(0)",
+            "Figure 3: the one-particle moments",
+            "Figure 4: B₂₂(0) and B₂₄(0) with BGK moments",
+            "Figure 5: decay of B₂₂(s)/B₂₂(0)",
+            "Figure 6: decay of B₃₃(s)/B₃₃(0)",
+            "Figure 7: the common long-time decay",
+            "Provenance",
+            "For reviewers: rerunning and comparing",
+            "Appendix: paper/errata.md",
+        ]
+    );
+    assert_eq!(html.matches("src=\"data:image/svg+xml;base64,").count(), 7);
+    assert!(!html.contains("{{"));
+    let sum = check::check(html, &fx.dir).unwrap_or_else(|e| panic!("{}", e.join("\n")));
+    // kept for looking at (not an input of any test)
+    let keep = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report-synthetic.html");
+    std::fs::write(&keep, html).unwrap();
+    println!("synthetic page: {} ({} bytes)", keep.display(), html.len());
+    println!("synthetic page: {} bytes, {:?}, {} data URIs, {} links", sum.bytes, sum.by_kind, sum.data_uris, sum.links);
+    assert!(sum.by_kind["value"] > 300 && sum.by_kind["z"] > 300 && sum.by_kind["verdict"] >= 20, "{:?}", sum.by_kind);
+    assert_eq!(sum.by_kind["timing"], 2 + 2 * 3, "two inline stage times, three table rows of seconds and minutes");
+    // The verdicts follow the z-scores the synthetic MD was built with.
+    assert_eq!(verdict_of(html, "c4", "c4", "paper"), "disagrees");
+    assert_eq!(verdict_of(html, "B24_0", "B24_0", "paper"), "partial"); // |z| = 5 at 4 of 9 alphas
+    assert_eq!(verdict_of(html, "B23_0", "B23_0", "paper"), "agrees");
+    assert_eq!(verdict_of(html, "B22_0", "B22_0", "printed"), "disagrees"); // the route differs by 0.4 (1 − α)
+    // The latest timing of a stage is shown, not the first.
+    assert!(html.contains("data-stage=\"simulate-paper\">599</span>") || html.contains("data-stage=\"simulate-paper\">598</span>"), "latest simulate time");
+}
+
+#[test]
+fn tampering_with_the_page_or_a_table_fails_the_check() {
+    let fx = fixture("tamper");
+    let html = report::render(&fx.opts).unwrap().html;
+    // 1. a rendered number changed by one unit of its last decimal
+    let i = html.find("data-kind=\"value\" data-dp=\"4\"").expect("a 4-decimal theory value");
+    let open = i + html[i..].find('>').unwrap() + 1;
+    let close = open + html[open..].find('<').unwrap();
+    let shown = &html[open..close];
+    let last = shown.chars().last().unwrap().to_digit(10).unwrap();
+    let bumped = format!("{}{}", &shown[..shown.len() - 1], (last + 1) % 10);
+    let bad = format!("{}{bumped}{}", &html[..open], &html[close..]);
+    let errs = check::check(&bad, &fx.dir).unwrap_err();
+    assert!(errs.iter().any(|e| e.contains("the table gives")), "{errs:?}");
+    // 2. an untagged number slipped into a data table
+    assert!(html.contains("<td>—</td>"), "a dash cell");
+    let j = html.replacen("<td>—</td>", "<td>1.25</td>", 1);
+    assert!(check::check(&j, &fx.dir).unwrap_err().iter().any(|e| e.contains("untagged")));
+    // 3. a placeholder left over, and a corrupt image
+    assert!(check::check(&html.replacen("</main>", "{{value x}}</main>", 1), &fx.dir).is_err());
+    assert!(check::check(&html.replacen("base64,PHN2", "base64,P*N2", 1), &fx.dir).unwrap_err().iter().any(|e| e.contains("base64")));
+    // 4. a verdict edited by hand
+    let v = html.replacen("data-verdict=\"disagrees\"", "data-verdict=\"agrees\"", 1);
+    assert!(check::check(&v, &fx.dir).unwrap_err().iter().any(|e| e.contains("the tables give")));
+    // 5. the table changes after the page was built: the page no longer matches it
+    let p = fx.opts.data.join("reduced/fig2.parquet");
+    let mut rows = table::read_reduced(&p).unwrap();
+    for r in rows.iter_mut().filter(|r| r.quantity == "B33_0") {
+        r.value += 0.05;
+    }
+    table::write_reduced(&rows, &p.with_extension("")).unwrap();
+    let errs = check::check(&html, &fx.dir).unwrap_err();
+    assert!(errs.iter().any(|e| e.contains("B33_0")), "{errs:?}");
+    assert!(errs.iter().any(|e| e.contains("fig2.parquet: page says")), "the table's hash changed too: {errs:?}");
+}
+
+#[test]
+fn missing_inputs_are_named_or_shown_in_a_warning_box() {
+    let fx = fixture("missing");
+    let svg = fx.opts.figures_out.join("fig3.svg");
+    std::fs::remove_file(&svg).unwrap();
+    std::fs::remove_file(fx.opts.data.join("reduced/fig5.parquet")).unwrap();
+    std::fs::remove_file(fx.opts.data.join("reduced/fig5.csv")).unwrap();
+    match report::render(&fx.opts) {
+        Err(ReportError::Missing(m)) => {
+            let all = m.join("\n");
+            assert!(all.contains(&svg.display().to_string()), "{all}");
+            assert!(all.contains("reduced/fig5.parquet"), "{all}");
+        }
+        Err(e) => panic!("wrong error: {e}"),
+        Ok(_) => panic!("a page was rendered without fig3.svg"),
+    }
+    let page = report::render(&Options { allow_missing: true, ..fx.opts.clone() }).unwrap();
+    let w = page.html.find("class=\"warning\"").expect("warning box");
+    assert!(page.html[w..].contains(&svg.display().to_string()));
+    assert_eq!(page.html.matches("src=\"data:image/svg+xml;base64,").count(), 6);
+}
+
+#[test]
+fn a_template_error_names_the_line() {
+    let fx = fixture("template");
+    let src = fx.dir.join("bad.md");
+    std::fs::write(&src, "# T\n\n## S\n\nok {{value B22_0 md 0.8}}\n\n{{value B22_0 nosuchroute 0.8}}\n").unwrap();
+    let e = report::render(&Options { src: src.clone(), ..fx.opts.clone() }).err().expect("error").to_string();
+    assert!(e.contains("line 7") && e.contains("nosuchroute"), "{e}");
+    std::fs::write(&src, "# T\n\n{{tabel fig1}}\n").unwrap();
+    let e = report::render(&Options { src, ..fx.opts.clone() }).err().expect("error").to_string();
+    assert!(e.contains("unknown directive `tabel`"), "{e}");
+}
