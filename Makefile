@@ -3,47 +3,67 @@
 # One cargo profile (release) is used for everything -- tests, stage binaries,
 # benchmarks -- and one persistent target directory, shared with .ci/run, so
 # nothing is compiled twice.
+#
+# Each statistics profile keeps its own data root, data/$(PROFILE)/:
+#   runs/      cached trajectories (data/<profile>/runs/<run-key>/traj-*.parquet)
+#   theory/    predict's tables      reduced/   reduce's tables
+#   provenance/timings.tsv           wall time of every stage (scripts/timed)
+# Figures go to figures/out/ (paper profile) or figures/out/<profile>/.
 
 CARGO_TARGET_DIR ?= $(HOME)/.cache/usf-repro/target
 export CARGO_TARGET_DIR
 CARGO   ?= cargo
 PROFILE ?= paper
 BIN     := $(CARGO_TARGET_DIR)/release
+DATA    := data/$(PROFILE)
+ifeq ($(PROFILE),paper)
+FIGOUT  := figures/out
+else
+FIGOUT  := figures/out/$(PROFILE)
+endif
+TIMED   := TIMINGS=$(DATA)/provenance/timings.tsv scripts/timed
 
-.PHONY: all build figures test unit-tests check-figures update-figure-references \
-        stress bench bench-error paper help
+.PHONY: all help build figures test unit-tests check-figures update-figure-references \
+        paper stress bench bench-error
 
 all: figures
 
 help:
 	@echo "make figures [PROFILE=paper|quick]   regenerate every figure of the paper"
-	@echo "make test                            all tests (unit, snapshot, figure-diff)"
-	@echo "make check-figures [PROFILE=...]      compare regenerated figures with references"
-	@echo "make update-figure-references         deliberately rewrite the committed references"
+	@echo "make test                            all tests: unit, snapshot, and the quick figure-diff check"
+	@echo "make check-figures [PROFILE=...]      rerun a profile and compare its figures with figures/reference"
+	@echo "make update-figure-references [PROFILE=...]  deliberately rewrite the committed references"
+	@echo "make paper [PROFILE=...]             render the reproduction report paper/build/index.html"
 	@echo "make stress                           long engine stress tests (not in CI)"
 	@echo "make bench                            engine throughput benchmarks"
 
+# --all-targets builds the tests too, with the same feature set as `cargo test`,
+# so `make figures` and `make test` share every compiled artifact.
 build:
-	$(CARGO) build --release --workspace --bins
+	$(CARGO) build --release --workspace --all-targets
 
 figures: build
-	$(BIN)/predict --figures figures --profile $(PROFILE)
-	$(BIN)/simulate --profile $(PROFILE)
-	$(BIN)/reduce --profile $(PROFILE)
-	$(BIN)/plot --profile $(PROFILE)
+	$(TIMED) predict-$(PROFILE)  $(BIN)/predict --figures figures --out $(DATA)/theory
+	$(TIMED) simulate-$(PROFILE) $(BIN)/simulate --profile $(PROFILE) --data $(DATA)
+	$(TIMED) reduce-$(PROFILE)   $(BIN)/reduce --profile $(PROFILE) --data $(DATA) --out $(DATA)/reduced
+	$(TIMED) plot-$(PROFILE)     $(BIN)/plot --profile $(PROFILE) --data $(DATA) --out $(FIGOUT)
 
-unit-tests:
+unit-tests: build
 	$(CARGO) test --release --workspace
 
-test: unit-tests check-figures
+test: unit-tests
+	$(MAKE) check-figures PROFILE=quick
 
-check-figures:
-	$(MAKE) figures PROFILE=quick
-	$(BIN)/check-figures --profile $(PROFILE)
+check-figures: figures
+	$(BIN)/check-figures --profile $(PROFILE) --fresh $(FIGOUT)
 
-update-figure-references: build
-	$(MAKE) figures PROFILE=quick
-	$(BIN)/check-figures --update --profile quick
+update-figure-references: figures
+	$(BIN)/check-figures --profile $(PROFILE) --fresh $(FIGOUT) --update
+
+paper: build
+	$(TIMED) paper-$(PROFILE) $(BIN)/paper --out paper/build/index.html --profile $(PROFILE) \
+	    --data $(DATA) --figures-out $(FIGOUT)
+	$(BIN)/paper --check paper/build/index.html --profile $(PROFILE) --data $(DATA) --figures-out $(FIGOUT)
 
 stress:
 	$(CARGO) run --release -p sim --bin edmd-stress
