@@ -10,6 +10,7 @@
 //! - `data/reduced/<name>.meta.toml`       provenance and checks of a reduced table
 
 pub mod atomic;
+pub mod bench_error;
 pub mod cache;
 pub mod config;
 pub mod plot;
