@@ -36,6 +36,7 @@ help:
 	@echo "make paper [PROFILE=...]             render the reproduction report paper/build/index.html"
 	@echo "make stress                           long engine stress tests (not in CI)"
 	@echo "make bench                            engine throughput benchmarks"
+	@echo "make bench-error                      standard error against CPU time, both engines"
 
 # --all-targets builds the tests too, with the same feature set as `cargo test`,
 # so `make figures` and `make test` share every compiled artifact.
@@ -71,3 +72,9 @@ stress:
 bench:
 	$(CARGO) run --release -p sim --bin edmd-bench
 	$(CARGO) run --release -p sim --bin dsmc-bench
+
+# Standard error of B22(0), B33(0), <c^4> against CPU time for both engines
+# (figures/out/bench_error.{csv,svg}, bench_error_summary.csv); about 3 minutes
+# on 2 cores. BENCH_ERROR_FLAGS=--quick for a 15-second version.
+bench-error: build
+	$(BIN)/bench-error --out figures/out $(BENCH_ERROR_FLAGS)

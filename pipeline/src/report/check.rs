@@ -185,7 +185,10 @@ fn check_element(t: &mut Tables, e: &Element) -> Result<(), String> {
             let text = std::fs::read_to_string(f).map_err(|x| format!("{f}: {x}"))?;
             let all = provenance::parse_timings(&text)?;
             let stage = get(e, "stage")?;
-            let last = all.iter().rev().find(|x| x.stage == stage).ok_or_else(|| format!("no stage {stage} in {f}"))?;
+            let (last, _) = provenance::latest(&all)
+                .into_iter()
+                .find(|(x, _)| x.stage == stage)
+                .ok_or_else(|| format!("no stage {stage} in {f}"))?;
             let scale = match e.attrs.get("scale") {
                 Some(x) => x.parse::<f64>().map_err(|_| "bad data-scale")?,
                 None => 1.0,

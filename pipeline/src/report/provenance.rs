@@ -84,13 +84,19 @@ pub fn parse_timings(text: &str) -> Result<Vec<Timing>, String> {
         .collect()
 }
 
-/// The latest entry of each stage, in order of first appearance, with how many entries it had.
+/// One entry per stage, in order of first appearance, with how many entries it had: the
+/// longest successful run (the cost of computing the stage from scratch; later runs that hit
+/// the run cache are much shorter and say nothing about that cost), or the latest entry if
+/// no run of the stage succeeded.
 pub fn latest(timings: &[Timing]) -> Vec<(Timing, usize)> {
     let mut out: Vec<(Timing, usize)> = Vec::new();
     for t in timings {
         match out.iter_mut().find(|(o, _)| o.stage == t.stage) {
             Some((o, n)) => {
-                *o = t.clone();
+                let longer_success = t.exit == 0 && (o.exit != 0 || t.seconds > o.seconds);
+                if longer_success || (o.exit != 0 && t.exit != 0) {
+                    *o = t.clone();
+                }
                 *n += 1;
             }
             None => out.push((t.clone(), 1)),
@@ -104,12 +110,15 @@ mod tests {
     use super::*;
 
     #[test]
-    fn timings_parse_and_latest_wins() {
-        let t = parse_timings("simulate\t100.5\t0\nreduce\t3\t0\n\nsimulate\t90.25\t1\n").unwrap();
-        assert_eq!(t.len(), 3);
+    fn timings_parse_and_longest_success_wins() {
+        let t = parse_timings("simulate\t100.5\t0\nreduce\t3\t0\n\nsimulate\t90.25\t1\nsimulate\t0.1\t0\n").unwrap();
+        assert_eq!(t.len(), 4);
         let l = latest(&t);
         assert_eq!(l.len(), 2);
-        assert_eq!((l[0].0.seconds, l[0].0.exit, l[0].1), (90.25, 1, 2));
+        // a later cached (short) run and a failed run do not hide the cost of the full run
+        assert_eq!((l[0].0.seconds, l[0].0.exit, l[0].1), (100.5, 0, 3));
+        let f = latest(&parse_timings("x\t5\t1\nx\t7\t2\n").unwrap());
+        assert_eq!((f[0].0.seconds, f[0].0.exit), (7.0, 2));
         assert!(parse_timings("simulate 3 0\n").unwrap_err().contains("line 1"));
         assert!(parse_timings("simulate\tx\t0\n").is_err());
     }

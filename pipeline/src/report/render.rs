@@ -806,7 +806,7 @@ fn timings_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError
         );
     }
     Ok(block(&format!(
-        "<table class=\"data timings\"><caption>Wall time of the latest run of each stage, from <code>{}</code>, measured on this machine ({} logical CPUs).</caption>\
+        "<table class=\"data timings\"><caption>Wall time of each stage (its longest successful run: the cost from scratch; runs that hit the cache are shorter), from <code>{}</code>, measured on this machine ({} logical CPUs).</caption>\
          <thead><tr><th class=\"l\">stage</th><th>seconds</th><th>minutes</th><th class=\"l\">status</th></tr></thead><tbody>{rows}</tbody></table>",
         text(&timings_path(ctx.opts).display().to_string()),
         mach.nproc
