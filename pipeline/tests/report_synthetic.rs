@@ -186,8 +186,10 @@ fn synthetic_report_renders_and_passes_its_own_check() {
     assert_eq!(verdict_of(html, "B24_0", "B24_0", "paper"), "partial"); // |z| = 5 at 4 of 9 alphas
     assert_eq!(verdict_of(html, "B23_0", "B23_0", "paper"), "agrees");
     assert_eq!(verdict_of(html, "B22_0", "B22_0", "printed"), "disagrees"); // the route differs by 0.4 (1 − α)
-    // The latest timing of a stage is shown, not the first.
-    assert!(html.contains("data-stage=\"simulate-paper\">599</span>") || html.contains("data-stage=\"simulate-paper\">598</span>"), "latest simulate time");
+    // The longest successful run of a stage is shown (its cost from scratch), not a later,
+    // shorter (e.g. cached) rerun.
+    assert!(html.contains("data-stage=\"simulate-paper\">612</span>"), "longest simulate time");
+    assert!(!html.contains("data-stage=\"simulate-paper\">599</span>"), "a shorter rerun must not hide the full run");
 }
 
 #[test]

@@ -225,7 +225,6 @@ mod tests {
         times[7] = f64::INFINITY;
         let mut q = Q::with_capacity(n);
         q.rebuild(&times, 0.0, 0.0);
-        let mut now = 0.0;
         for step in 0..20_000 {
             let (i, t) = q.min();
             let (ri, rt) = times
@@ -235,7 +234,7 @@ mod tests {
             assert_eq!(t, rt, "step {step}");
             assert_eq!(times[i], rt);
             let _ = ri;
-            now = t;
+            let now = t;
             // reschedule the popped one and sometimes another into the future
             let nt = if step % 97 == 0 { f64::INFINITY } else { now + rnd() * rnd() * 30.0 };
             times[i] = nt;
