@@ -290,11 +290,13 @@ fn the_repository_configs_are_valid() {
     for p in Profile::ALL {
         let all: Vec<_> = f.figures.iter().collect();
         let runs = f.runs_for(&all, p).unwrap();
-        assert_eq!(runs.len(), 2, "alpha_scan and two_time, each once");
+        assert_eq!(runs.len(), 3, "alpha_scan, alpha_scan_dsmc and two_time, each once");
     }
     let paper = f.runs.resolve("alpha_scan", Profile::Paper).unwrap();
     assert_eq!((paper.n_particles, paper.trajectories, paper.density, paper.shear_rate), (2000, 300, 0.02, 6.32e-3));
     assert_eq!(paper.measure_collisions_per_particle, 150.0);
     assert!(paper.alpha.first() == Some(&0.60) && paper.alpha.last() == Some(&0.98));
     assert_eq!(f.runs.resolve("two_time", Profile::Paper).unwrap().alpha, vec![0.80, 0.90]);
+    let dsmc = f.runs.resolve("alpha_scan_dsmc", Profile::Paper).unwrap();
+    assert_eq!(dsmc.alpha, paper.alpha, "the DSMC series of Figs. 1-4 covers the MD alphas");
 }
