@@ -9,7 +9,8 @@
 
 use anyhow::{Context, Result};
 use clap::Parser;
-use pipeline::config::{Figures, Profile, TimeAxis};
+use pipeline::cli::{Selection, init_threads};
+use pipeline::config::{Figures, TimeAxis};
 use pipeline::reduce::{self, JobReduction};
 use pipeline::simulate;
 use pipeline::table;
@@ -20,16 +21,8 @@ use std::path::PathBuf;
 #[derive(Parser, Debug)]
 #[command(about = "Reduce cached trajectories to the figures' tables, with jackknife errors")]
 struct Args {
-    #[arg(long, default_value = "paper")]
-    profile: Profile,
-    /// `all`, or comma-separated figure names.
-    #[arg(long, default_value = "all")]
-    figures: String,
-    #[arg(long, default_value = "figures")]
-    figures_dir: PathBuf,
-    /// Data directory holding runs/.
-    #[arg(long, default_value = "data")]
-    data: PathBuf,
+    #[command(flatten)]
+    sel: Selection,
     /// Output directory of the tables.
     #[arg(long, default_value = "data/reduced")]
     out: PathBuf,
@@ -51,12 +44,9 @@ struct Meta<'a> {
 
 fn main() -> Result<()> {
     let args = Args::parse();
-    if let Some(n) = args.threads {
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
-    }
-    let figs = Figures::load(&args.figures_dir)?;
-    let sel: Vec<String> =
-        if args.figures == "all" { Vec::new() } else { args.figures.split(',').map(|s| s.trim().to_string()).collect() };
+    init_threads(args.threads)?;
+    let figs = Figures::load(&args.sel.figures_dir)?;
+    let sel = args.sel.figure_names();
     let chosen: Vec<_> = figs.select(&sel)?.into_iter().filter(|f| f.reduced.is_some()).collect();
 
     // Each (run key, threshold) is reduced once, however many figures use it.
@@ -67,12 +57,12 @@ fn main() -> Result<()> {
         let mut rows = Vec::new();
         let mut used = Vec::new();
         for run_name in &fig.runs {
-            let run = figs.runs.resolve(run_name, args.profile)?;
+            let run = figs.runs.resolve(run_name, args.sel.profile)?;
             for &alpha in &run.alpha {
                 if spec.alpha.as_ref().is_some_and(|a| !a.contains(&alpha)) {
                     continue;
                 }
-                let job = simulate::job_for(&run, alpha, &args.data)?;
+                let job = simulate::job_for(&run, alpha, &args.sel.data)?;
                 let k = (job.key.0.clone(), spec.homogeneity_threshold.to_bits());
                 if !cache.contains_key(&k) {
                     let r = reduce::reduce_job(&job, &run, spec.homogeneity_threshold, args.allow_partial)?;
@@ -92,7 +82,7 @@ fn main() -> Result<()> {
         let meta = Meta {
             table: &spec.name,
             figure: &fig.name,
-            profile: args.profile.name(),
+            profile: args.sel.profile.name(),
             time_axis: match spec.time_axis {
                 TimeAxis::Boltzmann => "boltzmann: s = t v_s n sigma (measured v_s)",
                 TimeAxis::Enskog => "enskog: s = chi t v_s n sigma (collision-counted)",

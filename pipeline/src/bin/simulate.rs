@@ -11,29 +11,19 @@
 
 use anyhow::{Context, Result};
 use clap::Parser;
+use pipeline::cli::{Selection, init_threads};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use pipeline::cache::Shard;
-use pipeline::config::{Figures, Profile};
+use pipeline::config::Figures;
 use pipeline::simulate::{self, Progress};
-use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 #[derive(Parser, Debug)]
 #[command(about = "Simulate the runs the figures need (cached, resumable, shardable)")]
 struct Args {
-    /// Statistics profile.
-    #[arg(long, default_value = "paper")]
-    profile: Profile,
-    /// `all`, or comma-separated figure names.
-    #[arg(long, default_value = "all")]
-    figures: String,
-    /// Directory of the figure configs (with runs.toml).
-    #[arg(long, default_value = "figures")]
-    figures_dir: PathBuf,
-    /// Data directory (trajectories go to <data>/runs/<run-key>/).
-    #[arg(long, default_value = "data")]
-    data: PathBuf,
+    #[command(flatten)]
+    sel: Selection,
     /// Run only shard K of M (trajectory indices i with i mod M = K - 1).
     #[arg(long, default_value = "1/1")]
     shard: Shard,
@@ -88,20 +78,17 @@ impl Progress for Bar {
 
 fn main() -> Result<()> {
     let args = Args::parse();
-    if let Some(n) = args.threads {
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
-    }
-    let figs = Figures::load(&args.figures_dir)?;
-    let sel: Vec<String> =
-        if args.figures == "all" { Vec::new() } else { args.figures.split(',').map(|s| s.trim().to_string()).collect() };
+    init_threads(args.threads)?;
+    let figs = Figures::load(&args.sel.figures_dir)?;
+    let sel = args.sel.figure_names();
     let chosen = figs.select(&sel)?;
-    let runs = figs.runs_for(&chosen, args.profile)?;
-    let jobs = simulate::plan(&runs, &args.data)?;
+    let runs = figs.runs_for(&chosen, args.sel.profile)?;
+    let jobs = simulate::plan(&runs, &args.sel.data)?;
     let (tasks, summary) = simulate::pending_tasks(&jobs, args.shard);
 
     eprintln!(
         "simulate: profile {}, figures {}, shard {}/{}: {} runs x alphas = {} jobs; trajectories: {} cached, {} failed earlier, {} to run{}",
-        args.profile.name(),
+        args.sel.profile.name(),
         chosen.iter().map(|f| f.name.as_str()).collect::<Vec<_>>().join(","),
         args.shard.k,
         args.shard.m,

@@ -54,22 +54,8 @@ impl<'a> Ctx<'a> {
             let rname = fc.reduced.as_ref().map(|r| r.name.clone()).unwrap_or_else(|| fc.name.clone());
             let theory_path = table_path(&opts.data, "theory", &tname);
             let reduced_path = table_path(&opts.data, "reduced", &rname);
-            let theory = if theory_path.is_file() {
-                Some(table::read_theory(&theory_path).map_err(|e| ReportError::Input(e.to_string()))?)
-            } else {
-                if fc.theory.is_some() {
-                    missing.push(format!("{} (or .csv): theory table of {} — run `make figures`", theory_path.display(), fc.name));
-                }
-                None
-            };
-            let reduced = if reduced_path.is_file() {
-                Some(table::read_reduced(&reduced_path).map_err(|e| ReportError::Input(e.to_string()))?)
-            } else {
-                if fc.reduced.is_some() {
-                    missing.push(format!("{} (or .csv): reduced table of {} — run `make figures`", reduced_path.display(), fc.name));
-                }
-                None
-            };
+            let theory = load_table(&theory_path, fc.theory.is_some(), "theory", &fc.name, &mut missing, table::read_theory)?;
+            let reduced = load_table(&reduced_path, fc.reduced.is_some(), "reduced", &fc.name, &mut missing, table::read_reduced)?;
             figs.push(FigureInputs { name: fc.name.clone(), config: fc.clone(), spec, theory_path, theory, reduced_path, reduced });
         }
         let errata = std::fs::read_to_string(&opts.errata).map_err(|e| ReportError::Io { path: opts.errata.clone(), source: e })?;
@@ -1106,4 +1092,23 @@ mod tests {
         assert_eq!(toc, vec![("one".to_string(), "One".to_string()), ("one-2".to_string(), "One".to_string())]);
         assert!(h.contains("<h2 id=\"one-2\">"), "{h}");
     }
+}
+
+/// Reads one of a figure's tables if it exists; a table the figure asks for but that is absent is
+/// recorded in `missing` (reported together), not an immediate error.
+fn load_table<T>(
+    path: &Path,
+    wanted: bool,
+    what: &str,
+    figure: &str,
+    missing: &mut Vec<String>,
+    read: impl Fn(&Path) -> Result<Vec<T>, table::TableError>,
+) -> Result<Option<Vec<T>>, ReportError> {
+    if path.is_file() {
+        return read(path).map(Some).map_err(|e| ReportError::Input(e.to_string()));
+    }
+    if wanted {
+        missing.push(format!("{} (or .csv): {what} table of {figure} — run `make figures`", path.display()));
+    }
+    Ok(None)
 }

@@ -190,13 +190,7 @@ mod tests {
 
     #[test]
     fn linear_exit_is_the_zero_acceleration_case_bit_for_bit() {
-        let mut state = 99u64;
-        let mut rnd = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::edmd::test_uniform(99u64);
         for k in 0..100_000 {
             let p0 = rnd() * 1.2 - 0.1;
             let b = if k % 101 == 0 { 0.0 } else { (rnd() - 0.5) * 10f64.powi((rnd() * 8.0) as i32 - 4) };

@@ -21,6 +21,19 @@ pub mod queue;
 
 pub use engine::{Config, Event, System};
 
+/// Uniform numbers in [0, 1) from a seeded xorshift64, for the engine's unit tests (cheap and
+/// independent of the `rand` API).
+#[cfg(test)]
+pub(crate) fn test_uniform(seed: u64) -> impl FnMut() -> f64 {
+    let mut state = seed;
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 use crate::{RunSpec, Sample, SampleEvery, SimError, Trajectory, TrajectoryStats};
 
 /// Runs one trajectory: `transient_collisions_per_particle` discarded, then a

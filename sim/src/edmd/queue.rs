@@ -214,13 +214,7 @@ mod tests {
     /// Both queues against a linear scan on a random schedule/pop sequence.
     fn exercise<Q: EventQueue>() {
         let n = 300;
-        let mut state = 12345u64;
-        let mut rnd = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rnd = crate::edmd::test_uniform(12345u64);
         let mut times: Vec<f64> = (0..n).map(|_| rnd() * 10.0).collect();
         times[7] = f64::INFINITY;
         let mut q = Q::with_capacity(n);
