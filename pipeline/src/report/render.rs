@@ -112,16 +112,22 @@ fn th_span(path: &Path, route: &str, q: &str, alpha: f64, s: Option<f64>, on_gri
     span("value", &a, v, dp)
 }
 
-fn z_span(fig: &FigureInputs, p: &Pairing, alpha: f64, s: Option<f64>, z: f64) -> String {
-    let mut a = vec![
+/// The data attributes naming a pairing's tables and series, shared by every checkable number
+/// that compares simulation with theory.
+fn pairing_attrs(fig: &FigureInputs, p: &Pairing) -> Vec<(&'static str, String)> {
+    vec![
         ("table", fig.reduced_path.display().to_string()),
         ("thtable", fig.theory_path.display().to_string()),
         ("src", p.source.clone()),
         ("q", p.quantity.clone()),
         ("tq", p.th_quantity.clone()),
         ("route", p.route.clone()),
-        ("alpha", repr(alpha)),
-    ];
+    ]
+}
+
+fn z_span(fig: &FigureInputs, p: &Pairing, alpha: f64, s: Option<f64>, z: f64) -> String {
+    let mut a = pairing_attrs(fig, p);
+    a.push(("alpha", repr(alpha)));
     if let Some(s) = s {
         a.push(("s", repr(s)));
     }
@@ -420,17 +426,10 @@ fn verdict_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError
                     if holds { "reproduced" } else { "not reproduced" }
                 );
             }
-            let mut a = vec![
-                ("table", fig.reduced_path.display().to_string()),
-                ("thtable", fig.theory_path.display().to_string()),
-                ("src", p.source.clone()),
-                ("q", p.quantity.clone()),
-                ("tq", p.th_quantity.clone()),
-                ("route", p.route.clone()),
-                ("k", k.to_string()),
-                ("n", n.to_string()),
-                ("verdict", v.name().to_string()),
-            ];
+            let mut a = pairing_attrs(fig, &p);
+            a.push(("k", k.to_string()));
+            a.push(("n", n.to_string()));
+            a.push(("verdict", v.name().to_string()));
             if let Some(al) = p.alpha {
                 a.push(("alpha", repr(al)));
             }
