@@ -10,10 +10,8 @@
 /// Smallest cell width along xi for |gamma| <= 1/2.
 pub const MIN_CELL_XI: f64 = 1.118_033_988_749_895;
 
-const NIL: u32 = u32::MAX;
-
-/// A disk's place in its cell's doubly linked list, with the cell's column
-/// and row, in one 16-byte record (one cache line touched per list update).
+/// A disk's place in its cell's list, with the cell's column and row, in one
+/// 16-byte record (one cache line touched per list update).
 #[derive(Debug, Clone, Copy)]
 struct Link {
     next: u32,
@@ -22,15 +20,17 @@ struct Link {
     cy: u32,
 }
 
-const UNLINKED: Link = Link { next: NIL, prev: NIL, cx: 0, cy: 0 };
-
+/// Cell lists: each cell is a circular doubly linked list through its own
+/// sentinel record (`link[n + c]` for cell c), so that inserting and removing
+/// never test for an end of list (such tests are mispredicted half the time
+/// in a dilute gas, where a cell holds 0 or 1 disk).
 #[derive(Debug, Clone)]
 pub struct CellGrid {
     pub nx: usize,
     pub ny: usize,
     pub wx: f64,
     pub wy: f64,
-    head: Vec<u32>,
+    n: usize,
     link: Vec<Link>,
 }
 
@@ -45,14 +45,10 @@ impl CellGrid {
         if l / (nx as f64) < MIN_CELL_XI * (1.0 + 1e-12) || l / (ny as f64) < 1.0 + 1e-12 {
             return None;
         }
-        Some(Self {
-            nx,
-            ny,
-            wx: l / nx as f64,
-            wy: l / ny as f64,
-            head: vec![NIL; nx * ny],
-            link: vec![UNLINKED; n],
-        })
+        let unlinked = Link { next: 0, prev: 0, cx: 0, cy: 0 };
+        let mut g = Self { nx, ny, wx: l / nx as f64, wy: l / ny as f64, n, link: vec![unlinked; n + nx * ny] };
+        g.clear();
+        Some(g)
     }
 
     #[inline]
@@ -85,9 +81,12 @@ impl CellGrid {
         (k.cx as usize, k.cy as usize)
     }
 
+    /// Empties every cell. Particles must all be inserted again before use.
     pub fn clear(&mut self) {
-        self.head.fill(NIL);
-        self.link.fill(UNLINKED);
+        let n = self.n;
+        for (s, k) in self.link.iter_mut().enumerate().skip(n) {
+            *k = Link { next: s as u32, prev: s as u32, cx: 0, cy: 0 };
+        }
     }
 
     #[inline]
@@ -99,36 +98,33 @@ impl CellGrid {
     /// Inserts i into the cell at column cx, row cy (no division).
     #[inline]
     pub fn insert_at(&mut self, i: usize, cx: usize, cy: usize) {
-        let c = cy * self.nx + cx;
-        let h = self.head[c];
-        self.link[i] = Link { next: h, prev: NIL, cx: cx as u32, cy: cy as u32 };
-        if h != NIL {
-            self.link[h as usize].prev = i as u32;
-        }
-        self.head[c] = i as u32;
+        let s = self.n + cy * self.nx + cx;
+        let first = self.link[s].next;
+        self.link[i] = Link { next: first, prev: s as u32, cx: cx as u32, cy: cy as u32 };
+        self.link[first as usize].prev = i as u32;
+        self.link[s].next = i as u32;
     }
 
     #[inline]
     pub fn remove(&mut self, i: usize) {
-        let Link { next: n, prev: p, .. } = self.link[i];
-        if p != NIL {
-            self.link[p as usize].next = n;
-        } else {
-            let c = self.cell_of(i);
-            self.head[c] = n;
-        }
-        if n != NIL {
-            self.link[n as usize].prev = p;
-        }
+        let Link { next, prev, .. } = self.link[i];
+        self.link[prev as usize].next = next;
+        self.link[next as usize].prev = prev;
     }
 
-    /// First particle of cell c (u32::MAX if empty), for hand-written loops.
+    /// First particle of cell c, or [`CellGrid::end`] of c if it is empty.
     #[inline]
     pub fn head(&self, c: usize) -> u32 {
-        self.head[c]
+        self.link[self.n + c].next
     }
 
-    /// The particle after k in its cell (u32::MAX at the end).
+    /// The value after the last particle of cell c (its sentinel).
+    #[inline]
+    pub fn end(&self, c: usize) -> u32 {
+        (self.n + c) as u32
+    }
+
+    /// The particle after k in its cell ([`CellGrid::end`] of the cell at the end).
     #[inline]
     pub fn next(&self, k: usize) -> u32 {
         self.link[k].next
@@ -137,8 +133,9 @@ impl CellGrid {
     /// Calls `f` for every particle in cell `c`.
     #[inline]
     pub fn for_each_in(&self, c: usize, mut f: impl FnMut(usize)) {
-        let mut k = self.head[c];
-        while k != NIL {
+        let end = self.end(c);
+        let mut k = self.head(c);
+        while k != end {
             f(k as usize);
             k = self.link[k as usize].next;
         }

@@ -6,23 +6,26 @@
 /// Round-off can leave a pair slightly overlapping: an approaching overlapping
 /// pair collides at once (0), a receding one never (infinity), so overlaps
 /// cannot grow and cannot trap a pair.
-#[inline]
+#[inline(always)]
 pub fn contact_time(r: [f64; 2], g: [f64; 2]) -> f64 {
     let b = r[0] * g[0] + r[1] * g[1];
-    if b >= 0.0 {
-        return f64::INFINITY;
-    }
     let c = r[0] * r[0] + r[1] * r[1] - 1.0;
-    if c <= 0.0 {
-        return 0.0;
-    }
     let g2 = g[0] * g[0] + g[1] * g[1];
     let disc = b * b - g2 * c;
-    if disc <= 0.0 {
-        return f64::INFINITY;
-    }
-    // smaller root of g2 t^2 + 2 b t + c = 0 without cancellation
-    c / (disc.sqrt() - b)
+    // Smaller root of g2 t^2 + 2 b t + c = 0 without cancellation. Every
+    // case is computed and one selected: whether a pair approaches is a coin
+    // toss for the branch predictor, and mispredictions cost more than the
+    // arithmetic (a meaningless root, even NaN, is never selected).
+    let root = c / (disc.max(0.0).sqrt() - b);
+    let t = select(disc > 0.0, root, f64::INFINITY);
+    let t = select(c <= 0.0, 0.0, t);
+    select(b >= 0.0, f64::INFINITY, t)
+}
+
+/// `if cond { a } else { b }` without a branch (a coin-toss condition).
+#[inline(always)]
+pub fn select<T>(cond: bool, a: T, b: T) -> T {
+    std::hint::select_unpredictable(cond, a, b)
 }
 
 /// Velocity change of particle i (particle j gets the opposite), eq.
@@ -57,6 +60,36 @@ mod tests {
         assert!(contact_time([3.0, 1.0], [-1.0, 0.0]).is_infinite());
         assert!(contact_time([3.0, 0.999], [-1.0, 0.0]).is_finite());
         assert!(contact_time([3.0, 0.0], [1.0, 0.0]).is_infinite());
+    }
+
+    /// The branch-free form against the plain textbook one, bit for bit.
+    #[test]
+    fn branch_free_contact_time_equals_the_plain_form() {
+        fn plain(r: [f64; 2], g: [f64; 2]) -> f64 {
+            let b = r[0] * g[0] + r[1] * g[1];
+            if b >= 0.0 {
+                return f64::INFINITY;
+            }
+            let c = r[0] * r[0] + r[1] * r[1] - 1.0;
+            if c <= 0.0 {
+                return 0.0;
+            }
+            let g2 = g[0] * g[0] + g[1] * g[1];
+            let disc = b * b - g2 * c;
+            if disc <= 0.0 {
+                return f64::INFINITY;
+            }
+            c / (disc.sqrt() - b)
+        }
+        let mut rnd = crate::edmd::test_uniform(7);
+        for k in 0..200_000 {
+            let r = [(rnd() - 0.5) * 8.0, (rnd() - 0.5) * 8.0];
+            let g = if k % 1000 == 0 { [0.0, 0.0] } else { [rnd() - 0.5, rnd() - 0.5] };
+            assert_eq!(contact_time(r, g).to_bits(), plain(r, g).to_bits(), "{r:?} {g:?}");
+        }
+        // a disk against itself (zero separation and relative velocity) never collides
+        assert!(contact_time([0.0, 0.0], [0.0, 0.0]).is_infinite());
+        assert!(contact_time([-0.0, 0.0], [0.0, -0.0]).is_infinite());
     }
 
     #[test]

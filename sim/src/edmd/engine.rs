@@ -10,7 +10,7 @@
 //! once, see `predict_all`). No allocation happens in the event loop.
 
 use super::cells::CellGrid;
-use super::collision::{collision_impulse, contact_time};
+use super::collision::{collision_impulse, contact_time, select};
 use super::geometry::{exit_time, exit_time_linear, wrap, Particle, ShearFrame};
 use super::init;
 use super::queue::{CalendarQueue, EventQueue};
@@ -48,38 +48,37 @@ pub const RAPID_DT: f64 = 1e-6;
 /// What particle i has scheduled. The exit times through the walls of its
 /// cell are kept per axis: a crossing along one axis leaves the exit along
 /// the other unchanged (same path, same walls), so only one is recomputed.
+///
+/// 32 bytes, aligned: one cache line touched per event. The sides of the
+/// exits live apart in `exit_side` (2 bytes per disk, cache resident).
 #[derive(Debug, Clone, Copy)]
+#[repr(C, align(32))]
 struct Pending {
     coll_t: f64,
-    partner: u32,
-    partner_count: u32,
     /// Exit times through the xi and the eta walls (local clock).
     exit: [f64; 2],
-    /// Side of each exit: +1 upper wall, -1 lower wall.
-    side: [i8; 2],
+    partner: u32,
+    partner_count: u32,
 }
 
 impl Pending {
-    /// The next cell crossing: time and direction (+-1 along xi, +-2 along eta).
-    #[inline]
-    fn crossing(&self) -> (f64, i8) {
-        if self.exit[0] <= self.exit[1] { (self.exit[0], self.side[0]) } else { (self.exit[1], 2 * self.side[1]) }
-    }
-
     #[inline]
     fn time(&self) -> f64 {
-        let t = if self.exit[0] <= self.exit[1] { self.exit[0] } else { self.exit[1] };
-        if self.coll_t <= t { self.coll_t } else { t }
+        let t = select(self.exit[0] <= self.exit[1], self.exit[0], self.exit[1]);
+        select(self.coll_t <= t, self.coll_t, t)
     }
 }
 
-const NONE: Pending = Pending {
-    coll_t: f64::INFINITY,
-    partner: u32::MAX,
-    partner_count: 0,
-    exit: [f64::INFINITY; 2],
-    side: [1; 2],
-};
+const NONE: Pending = Pending { coll_t: f64::INFINITY, exit: [f64::INFINITY; 2], partner: u32::MAX, partner_count: 0 };
+
+/// Inelastic-collapse watch of one disk: time of its last collision, start
+/// of the current run of rapid collisions and their number.
+#[derive(Debug, Clone, Copy)]
+struct Burst {
+    last: f64,
+    start: f64,
+    count: u32,
+}
 
 /// What one call of [`System::step`] did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -113,9 +112,9 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     stale: u64,
     max_overlap: f64,
     virial: [f64; 3],
-    last_coll: Vec<f64>,
-    burst_start: Vec<f64>,
-    rapid: Vec<u32>,
+    /// Side of each pending exit: +1 upper wall, -1 lower wall.
+    exit_side: Vec<[i8; 2]>,
+    burst: Vec<Burst>,
     collisions_at_rebuild: u64,
     events_at_rebuild: u64,
     events_since_collision: u64,
@@ -177,9 +176,8 @@ impl<Q: EventQueue> System<Q> {
             stale: 0,
             max_overlap: 0.0,
             virial: [0.0; 3],
-            last_coll: vec![f64::NEG_INFINITY; n],
-            burst_start: vec![0.0; n],
-            rapid: vec![0; n],
+            exit_side: vec![[1; 2]; n],
+            burst: vec![Burst { last: f64::NEG_INFINITY, start: 0.0, count: 0 }; n],
             collisions_at_rebuild: 0,
             events_at_rebuild: 0,
             events_since_collision: 0,
@@ -310,7 +308,8 @@ impl<Q: EventQueue> System<Q> {
     /// Scheduled (collision time, partner, crossing time, direction) of i, local clock.
     pub fn pending(&self, i: usize) -> (f64, u32, f64, i8) {
         let p = &self.pend[i];
-        let (cross_t, cross_dir) = p.crossing();
+        let side = self.exit_side[i];
+        let (cross_t, cross_dir) = if p.exit[0] <= p.exit[1] { (p.exit[0], side[0]) } else { (p.exit[1], 2 * side[1]) };
         (p.coll_t, p.partner, cross_t, cross_dir)
     }
 
@@ -332,7 +331,8 @@ impl<Q: EventQueue> System<Q> {
         }
         self.now = t;
         let pe = self.pend[i];
-        let (cross_t, cross_dir) = pe.crossing();
+        let eta_first = pe.exit[1] < pe.exit[0];
+        let cross_t = select(eta_first, pe.exit[1], pe.exit[0]);
         if pe.coll_t <= cross_t {
             let j = pe.partner as usize;
             if self.count[j] != pe.partner_count {
@@ -370,7 +370,11 @@ impl<Q: EventQueue> System<Q> {
                     )));
                 }
             }
-            self.cross(i, cross_dir);
+            if eta_first {
+                self.cross::<1>(i, self.exit_side[i][1]);
+            } else {
+                self.cross::<0>(i, self.exit_side[i][0]);
+            }
             Ok(Event::CellCrossing)
         }
     }
@@ -428,7 +432,7 @@ impl<Q: EventQueue> System<Q> {
             rows[1] + cols[0], rows[1] + cols[1], rows[1] + cols[2],
             rows[2] + cols[0], rows[2] + cols[1], rows[2] + cols[2],
         ];
-        let (best, partner) = self.scan_cells(i, &pi, cells, (f64::INFINITY, u32::MAX));
+        let (best, partner) = self.scan_cells(&pi, cells, (f64::INFINITY, u32::MAX));
         let pc = if partner != u32::MAX { self.count[partner as usize] } else { 0 };
         (best, partner, pc)
     }
@@ -436,21 +440,21 @@ impl<Q: EventQueue> System<Q> {
     /// Earliest collision of i (at `now`, state `pi`) with the disks of
     /// `cells`, starting from `best` = (time, partner).
     #[inline(always)]
-    fn scan_cells<const K: usize>(&self, i: usize, pi: &Particle, cells: [usize; K], best: (f64, u32)) -> (f64, u32) {
-        const NIL: u32 = u32::MAX;
+    fn scan_cells<const K: usize>(&self, pi: &Particle, cells: [usize; K], best: (f64, u32)) -> (f64, u32) {
+        debug_assert_eq!(pi.t, self.now);
         let gamma = self.frame.gamma(self.now);
         let (mut bt, mut partner) = best;
         for c in cells {
+            let end = self.grid.end(c);
             let mut j = self.grid.head(c);
-            while j != NIL {
+            while j != end {
                 let ju = j as usize;
-                if ju != i {
-                    let t = pair_time(&self.frame, self.now, pi, &self.p[ju], gamma);
-                    if t < bt {
-                        bt = t;
-                        partner = j;
-                    }
-                }
+                // i itself is met too (no test for it): streamed to `now` it is
+                // at zero separation, and contact_time(0, 0) is infinite.
+                let t = pair_time(&self.frame, self.now, pi, &self.p[ju], gamma);
+                let better = t < bt;
+                bt = select(better, t, bt);
+                partner = select(better, j, partner);
                 j = self.grid.next(ju);
             }
         }
@@ -463,7 +467,8 @@ impl<Q: EventQueue> System<Q> {
         let (best, partner, pc) = self.scan_stencil(i);
         let (tx, sx) = self.exit_xi(i);
         let (ty, sy) = self.exit_eta(i);
-        let pe = Pending { coll_t: best, partner, partner_count: pc, exit: [tx, ty], side: [sx, sy] };
+        let pe = Pending { coll_t: best, partner, partner_count: pc, exit: [tx, ty] };
+        self.exit_side[i] = [sx, sy];
         self.pend[i] = pe;
         pe.time()
     }
@@ -513,22 +518,18 @@ impl<Q: EventQueue> System<Q> {
         self.collisions += 1;
         self.events_since_collision = 0;
         for k in [i, j] {
-            if t - self.last_coll[k] < RAPID_DT {
-                self.rapid[k] += 1;
-                if self.rapid[k] >= RAPID_COUNT {
-                    return Err(SimError::InelasticCollapse {
-                        i,
-                        j,
-                        count: self.rapid[k],
-                        window: t - self.burst_start[k],
-                        time: self.time(),
-                    });
+            let b = &mut self.burst[k];
+            if t - b.last < RAPID_DT {
+                b.count += 1;
+                if b.count >= RAPID_COUNT {
+                    let (count, window) = (b.count, t - b.start);
+                    return Err(SimError::InelasticCollapse { i, j, count, window, time: self.time() });
                 }
             } else {
-                self.rapid[k] = 0;
-                self.burst_start[k] = t;
+                b.count = 0;
+                b.start = t;
             }
-            self.last_coll[k] = t;
+            b.last = t;
         }
         let ti = self.predict(i);
         self.queue.set(i, ti);
@@ -537,76 +538,52 @@ impl<Q: EventQueue> System<Q> {
         Ok(())
     }
 
-    /// Moves i into the next cell and scans only the newly adjacent row or
-    /// column, keeping the collision predicted so far if still valid.
-    fn cross(&mut self, i: usize, dir: i8) {
+    /// Moves i into the next cell along `AXIS` (0: xi, 1: eta) on `side`
+    /// (+1 or -1) and scans only the newly adjacent column or row, keeping
+    /// the collision predicted so far if still valid. Written without
+    /// branches on the side: which wall a disk leaves by is a coin toss.
+    fn cross<const AXIS: usize>(&mut self, i: usize, side: i8) {
         let l = self.frame.l;
         let mut q = self.frame.stream(&self.p[i], self.now);
         let (nx, ny) = (self.grid.nx, self.grid.ny);
-        let (mut cx, mut cy) = self.grid.coords_of(i);
-        match dir {
-            1 => {
-                cx += 1;
-                if cx == nx {
-                    cx = 0;
-                    q.xi -= l;
-                }
-            }
-            -1 => {
-                if cx == 0 {
-                    cx = nx - 1;
-                    q.xi += l;
-                } else {
-                    cx -= 1;
-                }
-            }
-            2 => {
-                cy += 1;
-                if cy == ny {
-                    cy = 0;
-                    q.eta -= l;
-                }
-            }
-            _ => {
-                if cy == 0 {
-                    cy = ny - 1;
-                    q.eta += l;
-                } else {
-                    cy -= 1;
-                }
-            }
-        }
+        let (cx, cy) = self.grid.coords_of(i);
+        let (c, n) = if AXIS == 0 { (cx, nx) } else { (cy, ny) };
+        let up = side > 0;
+        let wraps_up = up & (c + 1 == n);
+        let wraps_down = !up & (c == 0);
+        let moved = select(up, select(wraps_up, 0, c + 1), select(wraps_down, n - 1, c.wrapping_sub(1)));
+        let shift = select(wraps_up, -l, select(wraps_down, l, 0.0));
+        // the cell column or row beyond the new one, on the same side
+        let beyond = select(up, select(moved + 1 == n, 0, moved + 1), select(moved == 0, n - 1, moved.wrapping_sub(1)));
+        let (cx, cy) = if AXIS == 0 {
+            q.xi += shift;
+            (moved, cy)
+        } else {
+            q.eta += shift;
+            (cx, moved)
+        };
         self.p[i] = q;
         self.grid.remove(i);
         self.grid.insert_at(i, cx, cy);
         let mut pe = self.pend[i];
-        if dir == 1 || dir == -1 {
-            (pe.exit[0], pe.side[0]) = self.exit_xi(i);
-        } else {
-            (pe.exit[1], pe.side[1]) = self.exit_eta(i);
-        }
+        (pe.exit[AXIS], self.exit_side[i][AXIS]) = if AXIS == 0 { self.exit_xi(i) } else { self.exit_eta(i) };
         if pe.coll_t.is_finite() && self.count[pe.partner as usize] != pe.partner_count {
             (pe.coll_t, pe.partner, pe.partner_count) = self.scan_stencil(i);
             self.pend[i] = pe;
             self.queue.set(i, pe.time());
             return;
         }
-        let new_cells = match dir {
-            1 | -1 => {
-                let col = CellGrid::shift(cx, dir as isize, nx);
-                CellGrid::around(cy, ny).map(|row| row * nx + col)
-            }
-            _ => {
-                let base = CellGrid::shift(cy, (dir / 2) as isize, ny) * nx;
-                CellGrid::around(cx, nx).map(|col| base + col)
-            }
+        let new_cells = if AXIS == 0 {
+            CellGrid::around(cy, ny).map(|row| row * nx + beyond)
+        } else {
+            CellGrid::around(cx, nx).map(|col| beyond * nx + col)
         };
-        let (best, partner) = self.scan_cells(i, &q, new_cells, (pe.coll_t, pe.partner));
-        // (an old partner still valid has partner_count = count[partner])
+        let (best, partner) = self.scan_cells(&q, new_cells, (pe.coll_t, pe.partner));
+        // (an old partner still valid has partner_count = count[partner]; an
+        // index clamped into range is read only for a partner that is none)
         (pe.coll_t, pe.partner) = (best, partner);
-        if partner != u32::MAX {
-            pe.partner_count = self.count[partner as usize];
-        }
+        let count = self.count[(partner as usize).min(self.count.len() - 1)];
+        pe.partner_count = select(partner != u32::MAX, count, pe.partner_count);
         self.pend[i] = pe;
         self.queue.set(i, pe.time());
     }
@@ -618,7 +595,6 @@ impl<Q: EventQueue> System<Q> {
     /// The contact time is symmetric (exactly: r, g -> -r, -g), so this equals
     /// a per-disk prediction up to the order in which equal times are met.
     fn predict_all(&mut self) {
-        const NIL: u32 = u32::MAX;
         let gamma = self.frame.gamma(self.now);
         let (nx, ny) = (self.grid.nx, self.grid.ny);
         self.pend.fill(NONE);
@@ -639,17 +615,20 @@ impl<Q: EventQueue> System<Q> {
             for cx in 0..nx {
                 let [left, _, right] = CellGrid::around(cx, nx);
                 let forward = [cy * nx + right, up * nx + left, up * nx + cx, up * nx + right];
-                let mut i = grid.head(cy * nx + cx);
-                while i != NIL {
+                let home = cy * nx + cx;
+                let home_end = grid.end(home);
+                let mut i = grid.head(home);
+                while i != home_end {
                     let iu = i as usize;
                     let mut j = grid.next(iu);
-                    while j != NIL {
+                    while j != home_end {
                         test(iu, j as usize);
                         j = grid.next(j as usize);
                     }
                     for c in forward {
+                        let end = grid.end(c);
                         let mut j = grid.head(c);
-                        while j != NIL {
+                        while j != end {
                             test(iu, j as usize);
                             j = grid.next(j as usize);
                         }
@@ -665,8 +644,9 @@ impl<Q: EventQueue> System<Q> {
             }
             let (tx, sx) = self.exit_xi(i);
             let (ty, sy) = self.exit_eta(i);
+            self.exit_side[i] = [sx, sy];
             let pe = &mut self.pend[i];
-            (pe.exit, pe.side) = ([tx, ty], [sx, sy]);
+            pe.exit = [tx, ty];
             self.times[i] = pe.time();
         }
     }
@@ -686,8 +666,9 @@ impl<Q: EventQueue> System<Q> {
             *q = s;
         }
         self.frame.gamma0 = if remap { -0.5 * a.signum() } else { self.frame.gamma(now) };
-        for t in self.last_coll.iter_mut().chain(self.burst_start.iter_mut()) {
-            *t -= now;
+        for b in &mut self.burst {
+            b.last -= now;
+            b.start -= now;
         }
         let rate = if now > 0.0 { (self.events - self.events_at_rebuild) as f64 / now } else { 0.0 };
         self.base += now;

@@ -10,8 +10,11 @@
 //! implicit), and every disk moves with its peculiar velocity only, so cell
 //! crossings are driven by the thermal speed, not by the flow.
 
+use super::collision::select;
+
 /// One disk: sheared-frame position and peculiar velocity at its own time `t`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C, align(64))]
 pub struct Particle {
     pub xi: f64,
     pub eta: f64,
@@ -93,58 +96,55 @@ pub fn wrap(v: f64, l: f64) -> f64 {
 /// upper wall `hi` while moving outwards, given c = p0 - hi. A position
 /// slightly beyond the wall (c > 0, from round-off) is treated as on it, so a
 /// disk that has just entered a cell never bounces straight back out.
+///
+/// Cases (all computed, one selected: the engine meets them in random order,
+/// and a mispredicted branch costs more than the arithmetic):
+/// B > 0: the outward root, in the cancellation-free form -2c / (B + sqrt D);
+/// B <= 0 and A < 0: moving inwards but accelerating outwards (convex path);
+/// otherwise never (D < 0: the path turns back before the wall).
 #[inline]
 pub fn exit_time_upper(c: f64, b: f64, a: f64) -> f64 {
     let c = c.min(0.0);
-    if b > 0.0 {
-        // outward root (p' = +sqrt(D)), in the cancellation-free form
-        let d = b * b + 4.0 * a * c;
-        if d < 0.0 {
-            return f64::INFINITY;
-        }
-        -2.0 * c / (b + d.sqrt())
-    } else if a < 0.0 {
-        // moving inwards but accelerating outwards (convex path)
-        let d = b * b + 4.0 * a * c;
-        (d.sqrt() - b) / (-2.0 * a)
-    } else {
-        f64::INFINITY
-    }
+    let d = b * b + 4.0 * a * c;
+    let root_d = d.max(0.0).sqrt();
+    let outward = select(d < 0.0, f64::INFINITY, -2.0 * c / (b + root_d));
+    let convex = select(a < 0.0, (root_d - b) / (-2.0 * a), f64::INFINITY);
+    select(b > 0.0, outward, convex)
 }
 
 /// First exit time from the slab [lo, hi) and the side: +1 upper, -1 lower.
+///
+/// A wall reached while still moving in the initial direction is reached
+/// before the turning point, hence before the opposite wall: the wall ahead
+/// is tried first (chosen without a branch, it is a coin toss), and the wall
+/// behind only when the path turns back before the wall ahead, which the
+/// weak shear acceleration makes rare.
 #[inline]
 pub fn exit_time(p0: f64, b: f64, a: f64, lo: f64, hi: f64) -> (f64, i8) {
-    // A wall reached while still moving in the initial direction is reached
-    // before the turning point, hence before the opposite wall.
-    if b > 0.0 {
-        let up = exit_time_upper(p0 - hi, b, a);
-        if up.is_finite() {
-            return (up, 1);
-        }
-    } else if b < 0.0 {
-        let down = exit_time_upper(lo - p0, -b, -a);
-        if down.is_finite() {
-            return (down, -1);
-        }
+    let ahead_up = b > 0.0;
+    let (c_up, c_down) = (p0 - hi, lo - p0);
+    // the outward root of exit_time_upper for the wall ahead (speed |b| > 0)
+    let c = select(ahead_up, c_up, c_down).min(0.0);
+    let speed = select(ahead_up, b, -b);
+    let d = b * b + 4.0 * select(ahead_up, a, -a) * c;
+    let ahead = -2.0 * c / (speed + d.max(0.0).sqrt());
+    if (b != 0.0) & (d >= 0.0) {
+        return (ahead, select(ahead_up, 1, -1));
     }
-    let up = exit_time_upper(p0 - hi, b, a);
-    let down = exit_time_upper(lo - p0, -b, -a);
+    let up = exit_time_upper(c_up, b, a);
+    let down = exit_time_upper(c_down, -b, -a);
     if up <= down { (up, 1) } else { (down, -1) }
 }
 
 /// [`exit_time`] without acceleration: p(tau) = p0 + b tau. Equal to
 /// `exit_time(p0, b, 0.0, lo, hi)` in floating point, not just in exact
-/// arithmetic: sqrt(b^2) = |b| exactly in IEEE arithmetic (b^2 normal).
+/// arithmetic: sqrt(b^2) = |b| exactly in IEEE arithmetic (b^2 normal), and
+/// (p0 - lo) / -b = (lo - p0) / b exactly (up to the sign of a zero).
 #[inline]
 pub fn exit_time_linear(p0: f64, b: f64, lo: f64, hi: f64) -> (f64, i8) {
-    if b > 0.0 {
-        ((hi - p0).max(0.0) / b, 1)
-    } else if b < 0.0 {
-        ((p0 - lo).max(0.0) / -b, -1)
-    } else {
-        (f64::INFINITY, 1)
-    }
+    let upper = b > 0.0;
+    let t = ((select(upper, hi, lo) - p0) / b).max(0.0);
+    (select(b == 0.0, f64::INFINITY, t), select(b < 0.0, -1, 1))
 }
 
 #[cfg(test)]

@@ -8,6 +8,8 @@
 //! the bucket width tracks the event rate; [`TournamentTree`] is the
 //! O(log N) alternative, kept for comparison (`edmd-bench --queue tree`).
 
+use super::collision::select;
+
 pub trait EventQueue {
     fn with_capacity(n: usize) -> Self;
     /// Replaces all entries; `now` is the current time, `rate` the expected
@@ -18,13 +20,11 @@ pub trait EventQueue {
     fn min(&mut self) -> (usize, f64);
 }
 
-const NIL: u32 = u32::MAX;
-
 /// Mean number of due events per calendar bucket (bucket width = this / event rate).
 pub const BUCKET_EVENTS: f64 = 2.0;
 
-/// One particle's entry: its time, its bucket key (i64::MAX when not
-/// queued) and its links in the bucket, together in 24 bytes.
+/// A particle's entry (its time, its bucket key, i64::MAX when not queued,
+/// and its links) or a bucket's sentinel, in 24 bytes.
 #[derive(Debug, Clone, Copy)]
 struct Node {
     time: f64,
@@ -33,13 +33,18 @@ struct Node {
     prev: u32,
 }
 
-const UNQUEUED: Node = Node { time: f64::INFINITY, key: i64::MAX, next: NIL, prev: NIL };
-
-/// Calendar queue with unsorted doubly-linked buckets.
+/// Calendar queue with unsorted buckets.
+///
+/// Each bucket is a circular doubly linked list through its own sentinel
+/// node (nodes `n..n + buckets`), and the particles with no finite time sit
+/// on one more such list, so linking and unlinking never test for an end of
+/// list: such tests are coin tosses for the branch predictor when buckets
+/// hold one or two entries. (Array buckets with lazy deletion were measured
+/// too: more instructions and more cache misses.)
 #[derive(Debug, Clone)]
 pub struct CalendarQueue {
     node: Vec<Node>,
-    head: Vec<u32>,
+    n: usize,
     mask: usize,
     inv_width: f64,
     cur: i64,
@@ -47,56 +52,67 @@ pub struct CalendarQueue {
 }
 
 impl CalendarQueue {
+    /// Sentinel of the list of particles with no finite time.
+    #[inline]
+    fn never(&self) -> usize {
+        self.n + self.mask + 1
+    }
+
     #[inline]
     fn unlink(&mut self, i: usize) {
-        let Node { key, next: n, prev: p, .. } = self.node[i];
-        if key == i64::MAX {
-            return;
-        }
-        if p != NIL {
-            self.node[p as usize].next = n;
-        } else {
-            self.head[(key as usize) & self.mask] = n;
-        }
-        if n != NIL {
-            self.node[n as usize].prev = p;
-        }
-        self.finite -= 1;
+        let Node { key, next, prev, .. } = self.node[i];
+        self.node[prev as usize].next = next;
+        self.node[next as usize].prev = prev;
+        self.finite -= (key != i64::MAX) as usize;
+    }
+
+    /// Puts i at the front of the list whose sentinel is `s`.
+    #[inline]
+    fn push_front(&mut self, s: usize, i: usize, time: f64, key: i64) {
+        let first = self.node[s].next;
+        self.node[i] = Node { time, key, next: first, prev: s as u32 };
+        self.node[first as usize].prev = i as u32;
+        self.node[s].next = i as u32;
     }
 
     #[inline]
     fn link(&mut self, i: usize, t: f64) {
         if !t.is_finite() {
-            self.node[i] = Node { time: t, ..UNQUEUED };
+            let s = self.never();
+            self.push_front(s, i, t, i64::MAX);
             return;
         }
         // times are >= 0 on the rebased clock, so truncation is the floor
         let k = ((t * self.inv_width) as i64).max(self.cur);
-        let b = (k as usize) & self.mask;
-        let h = self.head[b];
-        self.node[i] = Node { time: t, key: k, next: h, prev: NIL };
-        if h != NIL {
-            self.node[h as usize].prev = i as u32;
-        }
-        self.head[b] = i as u32;
+        let s = self.n + ((k as usize) & self.mask);
+        self.push_front(s, i, t, k);
         self.finite += 1;
+    }
+
+    /// Empties every list and resets the sentinels.
+    fn clear(&mut self) {
+        for (s, nd) in self.node.iter_mut().enumerate().skip(self.n) {
+            *nd = Node { time: f64::INFINITY, key: i64::MAX, next: s as u32, prev: s as u32 };
+        }
+        self.finite = 0;
     }
 }
 
 impl EventQueue for CalendarQueue {
     fn with_capacity(n: usize) -> Self {
         let nb = (2 * n).next_power_of_two().max(16);
-        Self {
-            node: vec![UNQUEUED; n],
-            head: vec![NIL; nb],
-            mask: nb - 1,
-            inv_width: 1.0,
-            cur: 0,
-            finite: 0,
+        let unqueued = Node { time: f64::INFINITY, key: i64::MAX, next: 0, prev: 0 };
+        let mut q = Self { node: vec![unqueued; n + nb + 1], n, mask: nb - 1, inv_width: 1.0, cur: 0, finite: 0 };
+        q.clear();
+        for i in 0..n {
+            let s = q.never();
+            q.push_front(s, i, f64::INFINITY, i64::MAX);
         }
+        q
     }
 
     fn rebuild(&mut self, times: &[f64], now: f64, rate: f64) {
+        assert_eq!(times.len(), self.n, "one time per particle");
         let rate = if rate > 0.0 && rate.is_finite() {
             rate
         } else {
@@ -110,9 +126,7 @@ impl EventQueue for CalendarQueue {
         // about BUCKET_EVENTS due events per bucket
         let width = BUCKET_EVENTS / rate;
         self.inv_width = 1.0 / width;
-        self.head.fill(NIL);
-        self.node.fill(UNQUEUED);
-        self.finite = 0;
+        self.clear();
         self.cur = (now * self.inv_width) as i64;
         for (i, &t) in times.iter().enumerate() {
             self.link(i, t);
@@ -132,26 +146,26 @@ impl EventQueue for CalendarQueue {
         }
         let mut scanned = 0usize;
         loop {
-            let b = (self.cur as usize) & self.mask;
-            let mut best = NIL;
+            let s = self.n + ((self.cur as usize) & self.mask);
+            let mut best = s;
             let mut bt = f64::INFINITY;
-            let mut k = self.head[b];
-            while k != NIL {
-                let nd = &self.node[k as usize];
-                if nd.key <= self.cur && nd.time < bt {
-                    bt = nd.time;
-                    best = k;
-                }
-                k = nd.next;
+            let mut k = self.node[s].next as usize;
+            while k != s {
+                let nd = &self.node[k];
+                // entries of a later year share the bucket; the earliest due one wins
+                let better = (nd.key <= self.cur) & (nd.time < bt);
+                bt = select(better, nd.time, bt);
+                best = select(better, k, best);
+                k = nd.next as usize;
             }
-            if best != NIL {
-                return (best as usize, bt);
+            if best != s {
+                return (best, bt);
             }
             self.cur += 1;
             scanned += 1;
             if scanned > self.mask {
                 // a whole year empty: jump straight to the earliest entry
-                self.cur = self.node.iter().map(|nd| nd.key).min().unwrap_or(i64::MAX);
+                self.cur = self.node[..self.n].iter().map(|nd| nd.key).min().unwrap_or(i64::MAX);
                 scanned = 0;
             }
         }
