@@ -296,7 +296,18 @@ fn the_repository_configs_are_valid() {
     assert_eq!((paper.n_particles, paper.trajectories, paper.density, paper.shear_rate), (2000, 300, 0.02, 6.32e-3));
     assert_eq!(paper.measure_collisions_per_particle, 150.0);
     assert!(paper.alpha.first() == Some(&0.60) && paper.alpha.last() == Some(&0.98));
-    assert_eq!(f.runs.resolve("two_time", Profile::Paper).unwrap().alpha, vec![0.80, 0.90]);
+    let two_time = f.runs.resolve("two_time", Profile::Paper).unwrap();
+    assert_eq!(two_time.alpha, vec![0.80, 0.90]);
+    // Figs. 1-4 take alpha = 0.80, 0.90 from the two-time run: same physics, same statistics
+    assert_eq!((two_time.n_particles, two_time.trajectories), (paper.n_particles, paper.trajectories));
+    assert_eq!(two_time.measure_collisions_per_particle, paper.measure_collisions_per_particle);
+    assert_eq!(two_time.transient_relaxation_times, paper.transient_relaxation_times);
+    let mut md: Vec<f64> = paper.alpha.iter().chain(&two_time.alpha).copied().collect();
+    md.sort_by(f64::total_cmp);
+    assert!(md.windows(2).all(|w| w[0] < w[1]), "each alpha simulated once: {md:?}");
     let dsmc = f.runs.resolve("alpha_scan_dsmc", Profile::Paper).unwrap();
-    assert_eq!(dsmc.alpha, paper.alpha, "the DSMC series of Figs. 1-4 covers the MD alphas");
+    assert_eq!(dsmc.alpha, md, "the DSMC series of Figs. 1-4 covers the MD alphas");
+    for fig in &f.figures[..4] {
+        assert_eq!(fig.runs, ["alpha_scan", "two_time", "alpha_scan_dsmc"], "{}", fig.name);
+    }
 }
