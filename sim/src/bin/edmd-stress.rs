@@ -98,7 +98,9 @@ fn main() {
         // time, and the sliding geometry at that strain must hold no overlap
         let a = 0.01;
         let mut s = System::new(&p(50, 0.005, 0.9, a, 0.5), 6).unwrap();
-        let total_strain = (1e5 * scale).round() + 0.318_309_886;
+        // a fractional part far from 0 and 1/2 (1/pi, any such number would do)
+        let fraction = std::f64::consts::FRAC_1_PI;
+        let total_strain = (1e5 * scale).round() + fraction;
         let t_end = total_strain / a;
         s.advance_to(t_end).unwrap();
         let g = a * s.time();
@@ -109,7 +111,7 @@ fn main() {
         let ok = s.max_overlap() < 1e-10
             && overlap < 1e-10
             && dev < 1e-6
-            && (expected_strain - 0.318_309_886).abs() < 1e-6
+            && (expected_strain - fraction).abs() < 1e-6
             && (s.time() - t_end).abs() <= 1e-9 * t_end
             && t.is_finite()
             && t > 0.0;

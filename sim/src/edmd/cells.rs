@@ -160,3 +160,41 @@ impl CellGrid {
         [if k == 0 { n - 1 } else { k - 1 }, k, if k + 1 == n { 0 } else { k + 1 }]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Random inserts, moves and removals against a plain model (a cell per particle).
+    #[test]
+    fn lists_match_a_plain_model() {
+        let n = 200;
+        let mut g = CellGrid::new(30.0, 5.0, n).unwrap();
+        let cells = g.nx * g.ny;
+        let mut rnd = crate::edmd::test_uniform(3);
+        let mut model: Vec<Option<usize>> = vec![None; n];
+        for step in 0..50_000 {
+            let i = (rnd() * n as f64) as usize % n;
+            if model[i].is_some() {
+                g.remove(i);
+                model[i] = None;
+            }
+            if step % 7 != 0 {
+                let c = (rnd() * cells as f64) as usize % cells;
+                g.insert(i, c);
+                model[i] = Some(c);
+                assert_eq!(g.cell_of(i), c);
+                assert_eq!(g.coords_of(i), g.coords(c));
+            }
+            if step % 997 == 0 {
+                for c in 0..cells {
+                    let mut got = Vec::new();
+                    g.for_each_in(c, |k| got.push(k));
+                    got.sort_unstable();
+                    let want: Vec<usize> = (0..n).filter(|&k| model[k] == Some(c)).collect();
+                    assert_eq!(got, want, "cell {c} at step {step}");
+                }
+            }
+        }
+    }
+}

@@ -48,11 +48,9 @@ pub const RAPID_DT: f64 = 1e-6;
 /// What particle i has scheduled. The exit times through the walls of its
 /// cell are kept per axis: a crossing along one axis leaves the exit along
 /// the other unchanged (same path, same walls), so only one is recomputed.
-///
-/// 32 bytes, aligned: one cache line touched per event. The sides of the
-/// exits live apart in `exit_side` (2 bytes per disk, cache resident).
+/// Stored in [`Body`] and `partner`; the sides of the exits live in
+/// `exit_side` (2 bytes per disk, cache resident).
 #[derive(Debug, Clone, Copy)]
-#[repr(C, align(32))]
 struct Pending {
     coll_t: f64,
     /// Exit times through the xi and the eta walls (local clock).
@@ -69,7 +67,21 @@ impl Pending {
     }
 }
 
-const NONE: Pending = Pending { coll_t: f64::INFINITY, exit: [f64::INFINITY; 2], partner: u32::MAX, partner_count: 0 };
+/// One disk's state and the times of its pending events, together in one
+/// cache line: every event reads and writes both. (The partner, read less
+/// often, lives apart.)
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+struct Body {
+    p: Particle,
+    coll_t: f64,
+    /// Exit times through the xi and the eta walls (local clock).
+    exit: [f64; 2],
+}
+
+const _: () = assert!(std::mem::size_of::<Body>() == 64);
+
+const BODY_NONE: Body = Body { p: Particle { xi: 0.0, eta: 0.0, vx: 0.0, vy: 0.0, t: 0.0 }, coll_t: f64::INFINITY, exit: [f64::INFINITY; 2] };
 
 /// Inelastic-collapse watch of one disk: time of its last collision, start
 /// of the current run of rapid collisions and their number.
@@ -97,8 +109,10 @@ pub enum Event {
 pub struct System<Q: EventQueue = CalendarQueue> {
     frame: ShearFrame,
     alpha: f64,
-    p: Vec<Particle>,
-    pend: Vec<Pending>,
+    /// Each disk's state with its scheduled times, one cache line per disk.
+    body: Vec<Body>,
+    /// Each disk's predicted partner and that partner's collision count then.
+    partner: Vec<[u32; 2]>,
     count: Vec<u32>,
     grid: CellGrid,
     queue: Q,
@@ -119,8 +133,10 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     events_at_rebuild: u64,
     events_since_collision: u64,
     last_event_time: f64,
-    /// Scratch for the event times at a rebuild (no allocation per rebuild).
+    /// Scratch for the event times and the earliest collisions at a rebuild
+    /// (no allocation per rebuild).
     times: Vec<f64>,
+    best: Vec<(f64, u32)>,
 }
 
 impl System<CalendarQueue> {
@@ -162,8 +178,8 @@ impl<Q: EventQueue> System<Q> {
         let mut s = Self {
             frame: ShearFrame { l, a: shear_rate, gamma0: 0.0 },
             alpha,
-            p: init::particles(positions, velocities),
-            pend: vec![NONE; n],
+            body: init::particles(positions, velocities).into_iter().map(|p| Body { p, ..BODY_NONE }).collect(),
+            partner: vec![[u32::MAX, 0]; n],
             count: vec![0; n],
             grid,
             queue: Q::with_capacity(n),
@@ -183,13 +199,14 @@ impl<Q: EventQueue> System<Q> {
             events_since_collision: 0,
             last_event_time: 0.0,
             times: vec![0.0; n],
+            best: vec![(f64::INFINITY, u32::MAX); n],
         };
         s.rebuild(false);
         Ok(s)
     }
 
     pub fn n(&self) -> usize {
-        self.p.len()
+        self.body.len()
     }
     pub fn box_side(&self) -> f64 {
         self.frame.l
@@ -228,7 +245,7 @@ impl<Q: EventQueue> System<Q> {
 
     /// Every disk streamed to the current time (not stored).
     pub fn current(&self) -> impl Iterator<Item = Particle> + '_ {
-        self.p.iter().map(move |q| self.frame.stream(q, self.now))
+        self.body.iter().map(move |b| self.frame.stream(&b.p, self.now))
     }
 
     /// Sheared-frame positions (xi, eta) in [0, L)^2 and peculiar velocities now.
@@ -269,7 +286,7 @@ impl<Q: EventQueue> System<Q> {
             sv += q.vx * s2;
             v2 += q.vx * q.vx + q.vy * q.vy;
         }
-        let n = self.p.len() as f64;
+        let n = self.body.len() as f64;
         let t = v2 / (2.0 * n);
         Homogeneity {
             density_mode_x: cx.hypot(sx) / n,
@@ -297,7 +314,7 @@ impl<Q: EventQueue> System<Q> {
     /// Time reversal: V -> -V and a -> -a (the lab velocities flip).
     pub fn reverse(&mut self) {
         self.rebuild(false);
-        for q in &mut self.p {
+        for q in self.body.iter_mut().map(|b| &mut b.p) {
             q.vx = -q.vx;
             q.vy = -q.vy;
         }
@@ -307,7 +324,7 @@ impl<Q: EventQueue> System<Q> {
 
     /// Scheduled (collision time, partner, crossing time, direction) of i, local clock.
     pub fn pending(&self, i: usize) -> (f64, u32, f64, i8) {
-        let p = &self.pend[i];
+        let p = self.sched(i);
         let side = self.exit_side[i];
         let (cross_t, cross_dir) = if p.exit[0] <= p.exit[1] { (p.exit[0], side[0]) } else { (p.exit[1], 2 * side[1]) };
         (p.coll_t, p.partner, cross_t, cross_dir)
@@ -330,7 +347,7 @@ impl<Q: EventQueue> System<Q> {
             return Ok(Event::Idle);
         }
         self.now = t;
-        let pe = self.pend[i];
+        let pe = self.sched(i);
         let eta_first = pe.exit[1] < pe.exit[0];
         let cross_t = select(eta_first, pe.exit[1], pe.exit[0]);
         if pe.coll_t <= cross_t {
@@ -338,18 +355,18 @@ impl<Q: EventQueue> System<Q> {
             if self.count[j] != pe.partner_count {
                 // i's path and cell are unchanged: only its collisions are re-predicted
                 self.stale += 1;
-                self.p[i] = self.frame.stream(&self.p[i], t);
+                self.body[i].p = self.frame.stream(&self.body[i].p, t);
                 let (best, partner, pc) = self.scan_stencil(i);
-                let pe = &mut self.pend[i];
+                let mut pe = pe;
                 (pe.coll_t, pe.partner, pe.partner_count) = (best, partner, pc);
-                let next = pe.time();
-                self.queue.set(i, next);
+                self.store(i, pe);
+                self.queue.set(i, pe.time());
                 return Ok(Event::Stale);
             }
             self.events += 1;
             self.collide(i, j)?;
             if self.collisions - self.collisions_at_rebuild
-                >= (self.config.rebase_collisions_per_particle * self.p.len() as f64) as u64
+                >= (self.config.rebase_collisions_per_particle * self.body.len() as f64) as u64
             {
                 self.rebuild(false);
             }
@@ -362,7 +379,7 @@ impl<Q: EventQueue> System<Q> {
                 self.events_since_collision = 0;
             } else {
                 self.events_since_collision += 1;
-                if self.events_since_collision > 10 * self.p.len() as u64 + 1000 {
+                if self.events_since_collision > 10 * self.body.len() as u64 + 1000 {
                     return Err(SimError::Internal(format!(
                         "{} cell crossings at the same time t = {}",
                         self.events_since_collision,
@@ -405,6 +422,21 @@ impl<Q: EventQueue> System<Q> {
         }
     }
 
+    /// The pending events of i.
+    #[inline]
+    fn sched(&self, i: usize) -> Pending {
+        let b = &self.body[i];
+        let [partner, partner_count] = self.partner[i];
+        Pending { coll_t: b.coll_t, exit: b.exit, partner, partner_count }
+    }
+
+    #[inline]
+    fn store(&mut self, i: usize, pe: Pending) {
+        let b = &mut self.body[i];
+        (b.coll_t, b.exit) = (pe.coll_t, pe.exit);
+        self.partner[i] = [pe.partner, pe.partner_count];
+    }
+
     #[inline]
     fn for_neighbours(&self, i: usize, mut f: impl FnMut(usize)) {
         let g = &self.grid;
@@ -422,7 +454,7 @@ impl<Q: EventQueue> System<Q> {
     /// (time, partner, partner's collision count).
     #[inline]
     fn scan_stencil(&self, i: usize) -> (f64, u32, u32) {
-        let pi = self.p[i];
+        let pi = self.body[i].p;
         let g = &self.grid;
         let (cx, cy) = g.coords_of(i);
         let cols = CellGrid::around(cx, g.nx);
@@ -451,7 +483,7 @@ impl<Q: EventQueue> System<Q> {
                 let ju = j as usize;
                 // i itself is met too (no test for it): streamed to `now` it is
                 // at zero separation, and contact_time(0, 0) is infinite.
-                let t = pair_time(&self.frame, self.now, pi, &self.p[ju], gamma);
+                let t = pair_time(&self.frame, self.now, pi, &self.body[ju].p, gamma);
                 let better = t < bt;
                 bt = select(better, t, bt);
                 partner = select(better, j, partner);
@@ -469,7 +501,7 @@ impl<Q: EventQueue> System<Q> {
         let (ty, sy) = self.exit_eta(i);
         let pe = Pending { coll_t: best, partner, partner_count: pc, exit: [tx, ty] };
         self.exit_side[i] = [sx, sy];
-        self.pend[i] = pe;
+        self.store(i, pe);
         pe.time()
     }
 
@@ -477,7 +509,7 @@ impl<Q: EventQueue> System<Q> {
     /// xi(tau) = xi + B tau - a v_y tau^2 is a parabola (see `ShearFrame::stream`).
     #[inline]
     fn exit_xi(&self, i: usize) -> (f64, i8) {
-        let q = &self.p[i];
+        let q = &self.body[i].p;
         let g = &self.grid;
         let (cx, _) = g.coords_of(i);
         let b = q.vx - self.frame.gamma(self.now) * q.vy;
@@ -489,7 +521,7 @@ impl<Q: EventQueue> System<Q> {
     /// Next exit of i (at `now`) through the eta walls: a straight line.
     #[inline]
     fn exit_eta(&self, i: usize) -> (f64, i8) {
-        let q = &self.p[i];
+        let q = &self.body[i].p;
         let g = &self.grid;
         let (_, cy) = g.coords_of(i);
         let (ty, sy) = exit_time_linear(q.eta, q.vy, cy as f64 * g.wy, (cy + 1) as f64 * g.wy);
@@ -498,8 +530,8 @@ impl<Q: EventQueue> System<Q> {
 
     fn collide(&mut self, i: usize, j: usize) -> Result<(), SimError> {
         let t = self.now;
-        let mut pi = self.frame.stream(&self.p[i], t);
-        let mut pj = self.frame.stream(&self.p[j], t);
+        let mut pi = self.frame.stream(&self.body[i].p, t);
+        let mut pj = self.frame.stream(&self.body[j].p, t);
         let (r, g) = self.frame.relative(&pi, &pj, self.frame.gamma(t));
         let dist = (r[0] * r[0] + r[1] * r[1]).sqrt();
         self.max_overlap = self.max_overlap.max(1.0 - dist);
@@ -511,8 +543,8 @@ impl<Q: EventQueue> System<Q> {
         self.virial[0] += r[0] * dv[0];
         self.virial[1] += r[0] * dv[1];
         self.virial[2] += r[1] * dv[1];
-        self.p[i] = pi;
-        self.p[j] = pj;
+        self.body[i].p = pi;
+        self.body[j].p = pj;
         self.count[i] = self.count[i].wrapping_add(1);
         self.count[j] = self.count[j].wrapping_add(1);
         self.collisions += 1;
@@ -544,7 +576,7 @@ impl<Q: EventQueue> System<Q> {
     /// branches on the side: which wall a disk leaves by is a coin toss.
     fn cross<const AXIS: usize>(&mut self, i: usize, side: i8) {
         let l = self.frame.l;
-        let mut q = self.frame.stream(&self.p[i], self.now);
+        let mut q = self.frame.stream(&self.body[i].p, self.now);
         let (nx, ny) = (self.grid.nx, self.grid.ny);
         let (cx, cy) = self.grid.coords_of(i);
         let (c, n) = if AXIS == 0 { (cx, nx) } else { (cy, ny) };
@@ -562,14 +594,14 @@ impl<Q: EventQueue> System<Q> {
             q.eta += shift;
             (cx, moved)
         };
-        self.p[i] = q;
+        self.body[i].p = q;
         self.grid.remove(i);
         self.grid.insert_at(i, cx, cy);
-        let mut pe = self.pend[i];
+        let mut pe = self.sched(i);
         (pe.exit[AXIS], self.exit_side[i][AXIS]) = if AXIS == 0 { self.exit_xi(i) } else { self.exit_eta(i) };
         if pe.coll_t.is_finite() && self.count[pe.partner as usize] != pe.partner_count {
             (pe.coll_t, pe.partner, pe.partner_count) = self.scan_stencil(i);
-            self.pend[i] = pe;
+            self.store(i, pe);
             self.queue.set(i, pe.time());
             return;
         }
@@ -584,11 +616,11 @@ impl<Q: EventQueue> System<Q> {
         (pe.coll_t, pe.partner) = (best, partner);
         let count = self.count[(partner as usize).min(self.count.len() - 1)];
         pe.partner_count = select(partner != u32::MAX, count, pe.partner_count);
-        self.pend[i] = pe;
+        self.store(i, pe);
         self.queue.set(i, pe.time());
     }
 
-    /// Predicts every disk's next event (all at `now`) into `pend` and
+    /// Predicts every disk's next event (all at `now`) into `body`, `partner` and
     /// `times`, testing each pair of the 3x3 blocks once: the cell, then the
     /// forward half of its neighbours (E, NW, N, NE), which with >= 4 cells
     /// per side are distinct and cover each neighbouring pair of cells once.
@@ -597,17 +629,15 @@ impl<Q: EventQueue> System<Q> {
     fn predict_all(&mut self) {
         let gamma = self.frame.gamma(self.now);
         let (nx, ny) = (self.grid.nx, self.grid.ny);
-        self.pend.fill(NONE);
-        let (frame, now, p, grid, pend) = (&self.frame, self.now, &self.p, &self.grid, &mut self.pend);
+        self.best.fill((f64::INFINITY, u32::MAX));
+        let (frame, now, body, grid, best) = (&self.frame, self.now, &self.body, &self.grid, &mut self.best);
         let mut test = |i: usize, j: usize| {
-            let t = pair_time(frame, now, &p[i], &p[j], gamma);
-            if t < pend[i].coll_t {
-                pend[i].coll_t = t;
-                pend[i].partner = j as u32;
+            let t = pair_time(frame, now, &body[i].p, &body[j].p, gamma);
+            if t < best[i].0 {
+                best[i] = (t, j as u32);
             }
-            if t < pend[j].coll_t {
-                pend[j].coll_t = t;
-                pend[j].partner = i as u32;
+            if t < best[j].0 {
+                best[j] = (t, i as u32);
             }
         };
         for cy in 0..ny {
@@ -637,16 +667,14 @@ impl<Q: EventQueue> System<Q> {
                 }
             }
         }
-        for i in 0..self.p.len() {
-            let partner = self.pend[i].partner;
-            if partner != u32::MAX {
-                self.pend[i].partner_count = self.count[partner as usize];
-            }
+        for i in 0..self.body.len() {
+            let (coll_t, partner) = self.best[i];
+            let partner_count = if partner != u32::MAX { self.count[partner as usize] } else { 0 };
             let (tx, sx) = self.exit_xi(i);
             let (ty, sy) = self.exit_eta(i);
             self.exit_side[i] = [sx, sy];
-            let pe = &mut self.pend[i];
-            pe.exit = [tx, ty];
+            let pe = Pending { coll_t, exit: [tx, ty], partner, partner_count };
+            self.store(i, pe);
             self.times[i] = pe.time();
         }
     }
@@ -658,7 +686,7 @@ impl<Q: EventQueue> System<Q> {
         let l = self.frame.l;
         let a = self.frame.a;
         let shift = if remap { a.signum() } else { 0.0 };
-        for q in &mut self.p {
+        for q in self.body.iter_mut().map(|b| &mut b.p) {
             let mut s = self.frame.stream(q, now);
             s.xi = wrap(s.xi + shift * (s.eta - 0.5 * l), l);
             s.eta = wrap(s.eta, l);
@@ -675,8 +703,8 @@ impl<Q: EventQueue> System<Q> {
         self.now = 0.0;
         self.last_event_time = 0.0;
         self.grid.clear();
-        for i in 0..self.p.len() {
-            let c = self.grid.locate(self.p[i].xi, self.p[i].eta);
+        for i in 0..self.body.len() {
+            let c = self.grid.locate(self.body[i].p.xi, self.body[i].p.eta);
             self.grid.insert(i, c);
         }
         self.predict_all();

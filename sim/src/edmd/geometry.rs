@@ -14,7 +14,6 @@ use super::collision::select;
 
 /// One disk: sheared-frame position and peculiar velocity at its own time `t`.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-#[repr(C, align(64))]
 pub struct Particle {
     pub xi: f64,
     pub eta: f64,
