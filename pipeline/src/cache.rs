@@ -5,7 +5,7 @@
 //! The key hashes exactly what changes a trajectory's numbers: the resolved
 //! [`sim::RunSpec`] (engine, N, density, alpha, shear rate, initial
 //! temperature, transient, window, sampling, rate factor), the base seed, the
-//! seed-derivation scheme and [`sim::ENGINE_VERSION`]. It does not hash the
+//! seed-derivation scheme and the engine's version ([`sim::Engine::version`]). It does not hash the
 //! run's name, the profile name, the figure or its style, the number of
 //! trajectories (trajectory i is the same whatever their number, so raising
 //! `trajectories` reuses the first ones) or `max_lag_s` (used by `reduce`

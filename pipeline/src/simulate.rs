@@ -117,10 +117,10 @@ pub fn job_for(run: &RunDef, alpha: f64, data: &Path) -> Result<Job, SimulateErr
         },
     };
     spec.validate().map_err(|source| SimulateError::Spec { run: run.name.clone(), alpha, source })?;
-    let key = run_key(&spec, run.base_seed, sim::ENGINE_VERSION);
+    let key = run_key(&spec, run.base_seed, spec.engine.version());
     let manifest = Manifest {
         key: key.clone(),
-        engine_version: sim::ENGINE_VERSION,
+        engine_version: spec.engine.version(),
         seed_scheme: cache::SEED_SCHEME,
         base_seed: run.base_seed,
         spec: spec.clone(),

@@ -20,9 +20,25 @@ pub use error::SimError;
 pub use observables::{Homogeneity, MomentSums, Sample, Trajectory, TrajectoryStats};
 pub use params::{Engine, RunSpec, SampleEvery, SystemParams};
 
-/// Version of the engines' numerical behaviour. Bump it whenever a change can
-/// alter any simulated number: it is part of the pipeline's run-cache key.
-pub const ENGINE_VERSION: u32 = 2;
+/// Version of the EDMD engine's numerical behaviour. Bump it whenever a
+/// change can alter any number it simulates: it is part of the pipeline's
+/// run-cache key of every EDMD run (see [`Engine::version`]).
+pub const EDMD_VERSION: u32 = 2;
+
+/// Version of the DSMC engine's numerical behaviour (same rule as
+/// [`EDMD_VERSION`]; the two are kept apart so that a change to one engine
+/// keeps the other's cached runs).
+pub const DSMC_VERSION: u32 = 2;
+
+impl Engine {
+    /// The engine's version ([`EDMD_VERSION`] or [`DSMC_VERSION`]).
+    pub const fn version(self) -> u32 {
+        match self {
+            Engine::Edmd => EDMD_VERSION,
+            Engine::Dsmc => DSMC_VERSION,
+        }
+    }
+}
 
 /// Runs one trajectory with the engine named in `spec`.
 ///

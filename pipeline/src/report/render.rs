@@ -835,12 +835,12 @@ fn provenance_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportEr
         "<table class=\"meta\"><tbody>\
          <tr><th class=\"l\">commit</th><td class=\"l\">{git}</td></tr>\
          <tr><th class=\"l\">statistics profile</th><td class=\"l\"><code>{}</code></td></tr>\
-         <tr><th class=\"l\">engine version</th><td class=\"l\"><code>sim::ENGINE_VERSION</code> = {}</td></tr>\
+         <tr><th class=\"l\">engine versions</th><td class=\"l\">{}</td></tr>\
          <tr><th class=\"l\">machine</th><td class=\"l\">{} logical CPUs, {}{mem}, {}</td></tr>\
          <tr><th class=\"l\">report built by</th><td class=\"l\"><code>paper</code> of pipeline {}</td></tr>\
          </tbody></table>",
         opts.profile.name(),
-        sim::ENGINE_VERSION,
+        engine_versions(),
         m.nproc,
         text(&m.cpu),
         text(&m.os),
@@ -869,8 +869,8 @@ fn provenance_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportEr
                 Ok(job) => {
                     let man = crate::cache::read_manifest(&job.dir).ok();
                     let c = match man {
-                        Some(m) if m.engine_version == sim::ENGINE_VERSION => "cached".to_string(),
-                        Some(m) => format!("cached, engine v{} ≠ v{}", m.engine_version, sim::ENGINE_VERSION),
+                        Some(m) if m.engine_version == m.spec.engine.version() => "cached".to_string(),
+                        Some(m) => format!("cached, engine v{} ≠ v{}", m.engine_version, m.spec.engine.version()),
                         None => "not in cache".to_string(),
                     };
                     (job.key.0, c)
@@ -1046,7 +1046,7 @@ pub fn render(opts: &Options) -> Result<Page, ReportError> {
                     "provenance" => provenance_directive(&mut ctx, &d),
                     "timings" => timings_directive(&mut ctx, &d),
                     "stage-time" => stage_time_directive(&mut ctx, &d),
-                    "engine-version" => d.only(0..=0, &[]).map_err(tmpl).map(|_| sim::ENGINE_VERSION.to_string()),
+                    "engine-version" => d.only(0..=0, &[]).map_err(tmpl).map(|_| engine_versions()),
                     "profile" => d.only(0..=0, &[]).map_err(tmpl).map(|_| format!("<code>{}</code>", opts.profile.name())),
                     other => Err(tmpl(format!("{}: unknown directive `{other}` (see paper/README.md)", d.at()))),
                 }
@@ -1067,6 +1067,11 @@ pub fn render(opts: &Options) -> Result<Page, ReportError> {
     let title = h1.unwrap_or_else(|| "Reproduction report".into());
     let html = html::page(&title, &toc, &body, &html::warning_box(&ctx.missing));
     Ok(Page { html, title, sections: toc.into_iter().map(|t| t.1).collect(), missing: ctx.missing })
+}
+
+/// "EDMD v2, DSMC v2": the versions in every run key of the report.
+fn engine_versions() -> String {
+    format!("EDMD v{}, DSMC v{}", sim::EDMD_VERSION, sim::DSMC_VERSION)
 }
 
 #[cfg(test)]
