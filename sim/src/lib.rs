@@ -22,8 +22,9 @@ pub use params::{Engine, RunSpec, SampleEvery, SystemParams};
 
 /// Version of the EDMD engine's numerical behaviour. Bump it whenever a
 /// change can alter any number it simulates: it is part of the pipeline's
-/// run-cache key of every EDMD run (see [`Engine::version`]).
-pub const EDMD_VERSION: u32 = 2;
+/// run-cache key of every EDMD run (see [`Engine::version`]). v3: the
+/// homogeneity modes from tabulated phases (last-bit differences).
+pub const EDMD_VERSION: u32 = 3;
 
 /// Version of the DSMC engine's numerical behaviour (same rule as
 /// [`EDMD_VERSION`]; the two are kept apart so that a change to one engine

@@ -137,6 +137,10 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     /// (no allocation per rebuild).
     times: Vec<f64>,
     best: Vec<(f64, u32)>,
+    /// (cos, sin) of 2 pi c w / L for each cell column and row (see `observables`).
+    phase_x: Vec<(f64, f64)>,
+    phase_y: Vec<(f64, f64)>,
+    phase_terms: usize,
 }
 
 impl System<CalendarQueue> {
@@ -200,7 +204,17 @@ impl<Q: EventQueue> System<Q> {
             last_event_time: 0.0,
             times: vec![0.0; n],
             best: vec![(f64::INFINITY, u32::MAX); n],
+            phase_x: Vec::new(),
+            phase_y: Vec::new(),
+            phase_terms: 11,
         };
+        let phases = |cells: usize| {
+            (0..cells).map(|c| (2.0 * std::f64::consts::PI * c as f64 / cells as f64).sin_cos()).map(|(s, c)| (c, s)).collect()
+        };
+        s.phase_x = phases(s.grid.nx);
+        s.phase_y = phases(s.grid.ny);
+        // offsets within a cell, slightly beyond it by round-off at most
+        s.phase_terms = taylor_terms(1.01 * 2.0 * std::f64::consts::PI / s.grid.nx.min(s.grid.ny) as f64);
         s.rebuild(false);
         Ok(s)
     }
@@ -272,27 +286,46 @@ impl<Q: EventQueue> System<Q> {
 
     /// Lowest Fourier modes in the sheared frame (see [`Homogeneity`]).
     pub fn homogeneity(&self) -> Homogeneity {
+        self.observables().1
+    }
+
+    /// [`System::moments`] and [`System::homogeneity`] in one pass (what a
+    /// sample records).
+    ///
+    /// The phase k xi of a disk in column c is k (c w + d) with d its offset
+    /// in the cell: exp(i k xi) is the column's tabulated exp(i k c w) times
+    /// exp(i k d), |k d| <= 2 pi / (cells per side), from a short Taylor
+    /// series (6 terms for the paper's 63 cells per side). This is cheaper
+    /// than a library sin_cos per disk (at one sample every 0.1 s of s that
+    /// was a fifth of the run) and is plain IEEE arithmetic, the same on
+    /// every machine.
+    pub fn observables(&self) -> (MomentSums, Homogeneity) {
         let l = self.frame.l;
         let k = 2.0 * std::f64::consts::PI / l;
-        let (mut cx, mut sx, mut cy, mut sy, mut cv, mut sv, mut v2) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        for q in self.current() {
-            let (s1, c1) = (k * q.xi).sin_cos();
-            let (s2, c2) = (k * q.eta).sin_cos();
+        let g = &self.grid;
+        let mut m = MomentSums::default();
+        let (mut cx, mut sx, mut cy, mut sy, mut cv, mut sv) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for (i, b) in self.body.iter().enumerate() {
+            let q = self.frame.stream(&b.p, self.now);
+            m.add(q.vx, q.vy);
+            let (col, row) = g.coords_of(i);
+            let (c1, s1) = rotate(self.phase_x[col], k * (q.xi - col as f64 * g.wx), self.phase_terms);
+            let (c2, s2) = rotate(self.phase_y[row], k * (q.eta - row as f64 * g.wy), self.phase_terms);
             cx += c1;
             sx += s1;
             cy += c2;
             sy += s2;
             cv += q.vx * c2;
             sv += q.vx * s2;
-            v2 += q.vx * q.vx + q.vy * q.vy;
         }
         let n = self.body.len() as f64;
-        let t = v2 / (2.0 * n);
-        Homogeneity {
+        let t = m.temperature();
+        let h = Homogeneity {
             density_mode_x: cx.hypot(sx) / n,
             density_mode_y: cy.hypot(sy) / n,
             velocity_profile_mode: if t > 0.0 { 2.0 * cv.hypot(sv) / n / t.sqrt() } else { 0.0 },
-        }
+        };
+        (m, h)
     }
 
     /// Largest overlap 1 - |r_ij| over all pairs now (O(N) via the cells).
@@ -716,6 +749,55 @@ impl<Q: EventQueue> System<Q> {
     }
 }
 
+/// Number of Taylor terms [`rotate`] needs for |x| <= `max_x` (<= pi/2):
+/// the first omitted term of cos, x^(2m) / (2m)!, below 1e-17.
+fn taylor_terms(max_x: f64) -> usize {
+    let mut term = 1.0;
+    for m in 1..=11 {
+        term *= max_x * max_x / ((2 * m - 1) * (2 * m)) as f64;
+        if term < 1e-17 {
+            return m;
+        }
+    }
+    11
+}
+
+/// (cos, sin) of a + x from (cos a, sin a) and a small x (|x| <= pi/2), by
+/// the Taylor series of cos x and sin x with `terms` (<= 11, see
+/// [`taylor_terms`]) terms after the leading one.
+#[inline]
+fn rotate((ca, sa): (f64, f64), x: f64, terms: usize) -> (f64, f64) {
+    // 1 / ((2k-1) 2k) and 1 / (2k (2k+1)) for k = 11 down to 1 (Horner)
+    const INV_C: [f64; 11] = {
+        let mut t = [0.0; 11];
+        let mut i = 0;
+        while i < 11 {
+            let k = (11 - i) as f64;
+            t[i] = 1.0 / ((2.0 * k - 1.0) * (2.0 * k));
+            i += 1;
+        }
+        t
+    };
+    const INV_S: [f64; 11] = {
+        let mut t = [0.0; 11];
+        let mut i = 0;
+        while i < 11 {
+            let k = (11 - i) as f64;
+            t[i] = 1.0 / ((2.0 * k) * (2.0 * k + 1.0));
+            i += 1;
+        }
+        t
+    };
+    let x2 = x * x;
+    let (mut c, mut s) = (1.0, 1.0);
+    for i in 11 - terms..11 {
+        c = 1.0 - x2 * INV_C[i] * c;
+        s = 1.0 - x2 * INV_S[i] * s;
+    }
+    let s = s * x;
+    (ca * c - sa * s, sa * c + ca * s)
+}
+
 /// Contact time (absolute, local clock `now`) of `pi`, already at `now`, with
 /// `pj` streamed there.
 #[inline(always)]
@@ -723,4 +805,50 @@ fn pair_time(frame: &ShearFrame, now: f64, pi: &Particle, pj: &Particle, gamma: 
     let pj = frame.stream(pj, now);
     let (r, g) = frame.relative(pi, &pj, gamma);
     now + contact_time(r, g)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tabulated phases against library sin/cos of the positions, and the
+    /// one-pass moments against `moments`, on a sheared system mid-run (disks
+    /// spread over all cells, strain nonzero), for a coarse and a fine grid.
+    #[test]
+    fn one_pass_observables_match_the_direct_sums() {
+        for (n, cell_width) in [(300, 5.0), (40, 1.2)] {
+            let params = SystemParams { n_particles: n, density: 0.05, alpha: 0.9, shear_rate: 0.02, initial_temperature: 1.0 };
+            let config = Config { cell_width, ..Config::default() };
+            let mut s: System = System::with_config(&params, 11, config).unwrap();
+            s.advance_collisions(5 * n as u64).unwrap();
+            let (m, h) = s.observables();
+            assert_eq!(m, s.moments());
+            let l = s.box_side();
+            let k = 2.0 * std::f64::consts::PI / l;
+            let (mut cx, mut sx, mut cy, mut sy, mut cv, mut sv) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            for (xi, eta, vx, _) in s.state() {
+                let (s1, c1) = (k * xi).sin_cos();
+                let (s2, c2) = (k * eta).sin_cos();
+                (cx, sx, cy, sy) = (cx + c1, sx + s1, cy + c2, sy + s2);
+                (cv, sv) = (cv + vx * c2, sv + vx * s2);
+            }
+            let nf = n as f64;
+            let t = m.temperature();
+            let want = [cx.hypot(sx) / nf, cy.hypot(sy) / nf, 2.0 * cv.hypot(sv) / nf / t.sqrt()];
+            let got = [h.density_mode_x, h.density_mode_y, h.velocity_profile_mode];
+            for (g, w) in got.iter().zip(want) {
+                assert!((g - w).abs() < 1e-13, "{got:?} vs {want:?} (cells {:?})", s.cells());
+            }
+        }
+    }
+
+    #[test]
+    fn taylor_terms_cover_the_cell_phase() {
+        for x in [0.01, 0.1, 0.5, 1.0, std::f64::consts::FRAC_PI_2] {
+            let m = taylor_terms(x);
+            let (c, s) = rotate((1.0, 0.0), x, m);
+            assert!((c - x.cos()).abs() < 4e-16 && (s - x.sin()).abs() < 4e-16, "{x}: {m} terms");
+        }
+        assert_eq!(taylor_terms(2.0 * std::f64::consts::PI / 63.0), 6);
+    }
 }

@@ -68,12 +68,9 @@ pub fn run(spec: &RunSpec, seed: u64, progress: &(dyn Fn(u64) + Sync)) -> Result
     let c0 = sys.collisions();
     let total = per_particle(spec.measure_collisions_per_particle);
     sys.take_virial();
-    let sample = |sys: &mut System| Sample {
-        time: sys.time() - t0,
-        collisions: sys.collisions() - c0,
-        moments: sys.moments(),
-        virial: sys.take_virial(),
-        homogeneity: sys.homogeneity(),
+    let sample = |sys: &mut System| {
+        let (moments, homogeneity) = sys.observables();
+        Sample { time: sys.time() - t0, collisions: sys.collisions() - c0, moments, virial: sys.take_virial(), homogeneity }
     };
     let mut samples = vec![sample(&mut sys)];
     match spec.sample_every {
