@@ -114,6 +114,11 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     /// Each disk's predicted partner and that partner's collision count then.
     partner: Vec<[u32; 2]>,
     count: Vec<u32>,
+    /// Disks are renumbered in cell order at every rebuild: `id[k]` is the
+    /// original index (the order of the initial state) of the disk in slot k,
+    /// `slot[i]` the slot of disk i.
+    id: Vec<u32>,
+    slot: Vec<u32>,
     grid: CellGrid,
     queue: Q,
     config: Config,
@@ -141,6 +146,12 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     phase_x: Vec<(f64, f64)>,
     phase_y: Vec<(f64, f64)>,
     phase_terms: usize,
+    /// Scratch of the renumbering (no allocation per rebuild).
+    cell_start: Vec<u32>,
+    order: Vec<u32>,
+    scratch_body: Vec<Body>,
+    scratch_u32: Vec<u32>,
+    scratch_burst: Vec<Burst>,
 }
 
 impl System<CalendarQueue> {
@@ -185,6 +196,8 @@ impl<Q: EventQueue> System<Q> {
             body: init::particles(positions, velocities).into_iter().map(|p| Body { p, ..BODY_NONE }).collect(),
             partner: vec![[u32::MAX, 0]; n],
             count: vec![0; n],
+            id: (0..n as u32).collect(),
+            slot: (0..n as u32).collect(),
             grid,
             queue: Q::with_capacity(n),
             config,
@@ -207,6 +220,11 @@ impl<Q: EventQueue> System<Q> {
             phase_x: Vec::new(),
             phase_y: Vec::new(),
             phase_terms: 11,
+            cell_start: Vec::new(),
+            order: Vec::new(),
+            scratch_body: Vec::new(),
+            scratch_u32: Vec::new(),
+            scratch_burst: Vec::new(),
         };
         let phases = |cells: usize| {
             (0..cells).map(|c| (2.0 * std::f64::consts::PI * c as f64 / cells as f64).sin_cos()).map(|(s, c)| (c, s)).collect()
@@ -262,10 +280,15 @@ impl<Q: EventQueue> System<Q> {
         self.body.iter().map(move |b| self.frame.stream(&b.p, self.now))
     }
 
-    /// Sheared-frame positions (xi, eta) in [0, L)^2 and peculiar velocities now.
+    /// Sheared-frame positions (xi, eta) in [0, L)^2 and peculiar velocities
+    /// now, in the order of the initial state.
     pub fn state(&self) -> Vec<(f64, f64, f64, f64)> {
         let l = self.frame.l;
-        self.current().map(|q| (wrap(q.xi, l), wrap(q.eta, l), q.vx, q.vy)).collect()
+        self.slot
+            .iter()
+            .map(|&k| self.frame.stream(&self.body[k as usize].p, self.now))
+            .map(|q| (wrap(q.xi, l), wrap(q.eta, l), q.vx, q.vy))
+            .collect()
     }
 
     /// Totals of the peculiar-velocity monomials now.
@@ -355,12 +378,15 @@ impl<Q: EventQueue> System<Q> {
         self.rebuild(false);
     }
 
-    /// Scheduled (collision time, partner, crossing time, direction) of i, local clock.
+    /// Scheduled (collision time, partner, crossing time, direction) of disk
+    /// i (original numbering, as the partner), local clock.
     pub fn pending(&self, i: usize) -> (f64, u32, f64, i8) {
-        let p = self.sched(i);
-        let side = self.exit_side[i];
+        let k = self.slot[i] as usize;
+        let p = self.sched(k);
+        let side = self.exit_side[k];
         let (cross_t, cross_dir) = if p.exit[0] <= p.exit[1] { (p.exit[0], side[0]) } else { (p.exit[1], 2 * side[1]) };
-        (p.coll_t, p.partner, cross_t, cross_dir)
+        let partner = if p.partner == u32::MAX { u32::MAX } else { self.id[p.partner as usize] };
+        (p.coll_t, partner, cross_t, cross_dir)
     }
 
     /// True when no event can ever happen again.
@@ -588,6 +614,7 @@ impl<Q: EventQueue> System<Q> {
                 b.count += 1;
                 if b.count >= RAPID_COUNT {
                     let (count, window) = (b.count, t - b.start);
+                    let (i, j) = (self.id[i] as usize, self.id[j] as usize);
                     return Err(SimError::InelasticCollapse { i, j, count, window, time: self.time() });
                 }
             } else {
@@ -712,6 +739,41 @@ impl<Q: EventQueue> System<Q> {
         }
     }
 
+    /// Renumbers the disks (all at local time 0, wrapped) in the order of
+    /// their cells, row by row: disks that can meet are then close in
+    /// memory. The event loop is bound by memory latency, and without this
+    /// the slots of neighbours are random, so that nearly every disk a scan
+    /// touches is a cache miss (worst at large N). Only the per-disk state
+    /// that survives a rebuild is moved; predictions are redone anyway.
+    fn renumber_by_cell(&mut self) {
+        let n = self.body.len();
+        let cells = self.grid.nx * self.grid.ny;
+        // counting sort by cell, stable in the current slot order
+        let start = &mut self.cell_start;
+        start.clear();
+        start.resize(cells + 1, 0);
+        for b in &self.body {
+            start[self.grid.locate(b.p.xi, b.p.eta) + 1] += 1;
+        }
+        for c in 0..cells {
+            start[c + 1] += start[c];
+        }
+        let order = &mut self.order;
+        order.resize(n, 0);
+        for (k, b) in self.body.iter().enumerate() {
+            let c = self.grid.locate(b.p.xi, b.p.eta);
+            order[start[c] as usize] = k as u32;
+            start[c] += 1;
+        }
+        permute(&mut self.body, order, &mut self.scratch_body);
+        permute(&mut self.count, order, &mut self.scratch_u32);
+        permute(&mut self.burst, order, &mut self.scratch_burst);
+        permute(&mut self.id, order, &mut self.scratch_u32);
+        for (k, &i) in self.id.iter().enumerate() {
+            self.slot[i as usize] = k as u32;
+        }
+    }
+
     /// Streams every disk to `now`, optionally remaps the strain by one unit,
     /// rebases the clock to 0, rebins and re-predicts everything.
     fn rebuild(&mut self, remap: bool) {
@@ -735,6 +797,7 @@ impl<Q: EventQueue> System<Q> {
         self.base += now;
         self.now = 0.0;
         self.last_event_time = 0.0;
+        self.renumber_by_cell();
         self.grid.clear();
         for i in 0..self.body.len() {
             let c = self.grid.locate(self.body[i].p.xi, self.body[i].p.eta);
@@ -747,6 +810,13 @@ impl<Q: EventQueue> System<Q> {
         self.collisions_at_rebuild = self.collisions;
         self.events_at_rebuild = self.events;
     }
+}
+
+/// `v[k] = old v[order[k]]`, through a reused scratch vector.
+fn permute<T: Copy>(v: &mut Vec<T>, order: &[u32], scratch: &mut Vec<T>) {
+    scratch.clear();
+    scratch.extend(order.iter().map(|&k| v[k as usize]));
+    std::mem::swap(v, scratch);
 }
 
 /// Number of Taylor terms [`rotate`] needs for |x| <= `max_x` (<= pi/2):
