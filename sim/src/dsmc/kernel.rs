@@ -1,7 +1,7 @@
 //! Pure kernels of the DSMC engine: the binary collision rule (eq.
 //! `collisionRule`) with the hard-disk weighting of the impact direction,
-//! the majorant of the relative speed under the shear drift, and unbiased
-//! index sampling. No state, no allocation; each piece is tested below.
+//! the bound on a speed under the shear drift, and unbiased index sampling.
+//! No state, no allocation; each piece is tested below.
 
 /// Velocity change of particle i in a collision with particle j (particle j
 /// gets the opposite change), eq. `collisionRule`:
@@ -14,8 +14,20 @@
 /// the rule is even in sigma, the sign convention of sigma is irrelevant.
 #[inline(always)]
 pub fn collision_impulse(gx: f64, gy: f64, u: f64, half_one_plus_alpha: f64) -> (f64, f64) {
+    impulse_along(gx, gy, impact_direction(u), half_one_plus_alpha)
+}
+
+/// `(cos^2, sin cos)` of the impact angle whose sine is `u` (see
+/// [`collision_impulse`]); it depends on no velocity, so it can be drawn ahead.
+#[inline(always)]
+pub fn impact_direction(u: f64) -> (f64, f64) {
     let cos2 = 1.0 - u * u;
-    let sincos = u * cos2.sqrt();
+    (cos2, u * cos2.sqrt())
+}
+
+/// [`collision_impulse`] for an impact direction from [`impact_direction`].
+#[inline(always)]
+pub fn impulse_along(gx: f64, gy: f64, (cos2, sincos): (f64, f64), half_one_plus_alpha: f64) -> (f64, f64) {
     // (g.sigma) sigma = cos^2 g + sin cos g_perp, with g_perp = (-gy, gx).
     (
         half_one_plus_alpha * (cos2 * gx - sincos * gy),
@@ -23,12 +35,17 @@ pub fn collision_impulse(gx: f64, gy: f64, u: f64, half_one_plus_alpha: f64) -> 
     )
 }
 
-/// Largest factor by which the drift `dV_x/dt = -a V_y` can stretch any
-/// velocity in a time tau: the largest singular value of [[1, -a tau], [0, 1]].
-#[inline]
-pub fn shear_stretch(a_tau: f64) -> f64 {
-    let h = 0.5 * a_tau.abs();
-    h + (1.0 + h * h).sqrt()
+/// Largest squared speed of a velocity `(vx, vy)` over a stretch `d_at`
+/// (= a times the elapsed time) of the drift `dV_x/dt = -a V_y`:
+/// `|V|^2 = (vx - a t vy)^2 + vy^2` is convex in t, so its maximum over
+/// [0, d_at / a] is at an endpoint.
+#[inline(always)]
+pub fn speed2_bound(vx: f64, vy: f64, d_at: f64) -> f64 {
+    let vy2 = vy * vy;
+    let ve = vx - d_at * vy;
+    // f64::max compiles to a branchless maxsd (plus a NaN blend); a plain
+    // comparison can become an unpredictable branch.
+    (vx * vx + vy2).max(ve * ve + vy2)
 }
 
 /// Unbiased uniform integer in [0, n) from 32 random bits (Lemire's method).
@@ -46,6 +63,24 @@ pub fn lemire_index(bits: u32, n: u32, threshold: u32) -> Option<usize> {
 
 /// `2^32 mod n`: draws whose low product word falls below it are rejected.
 pub fn lemire_threshold(n: u32) -> u32 {
+    n.wrapping_neg() % n
+}
+
+/// Unbiased uniform integer in [0, n) from 64 random bits (Lemire's method
+/// with a 128-bit product). Returns `None` for the rare rejected draws
+/// (probability < n / 2^64); `threshold` must be `lemire_threshold64(n)`.
+#[inline(always)]
+pub fn lemire_index64(bits: u64, n: u64, threshold: u64) -> Option<u64> {
+    let m = bits as u128 * n as u128;
+    if (m as u64) < threshold {
+        None
+    } else {
+        Some((m >> 64) as u64)
+    }
+}
+
+/// `2^64 mod n`: draws whose low product word falls below it are rejected.
+pub fn lemire_threshold64(n: u64) -> u64 {
     n.wrapping_neg() % n
 }
 
@@ -94,16 +129,20 @@ mod tests {
     }
 
     #[test]
-    fn shear_stretch_bounds_every_direction() {
-        for &at in &[0.0, 0.01, 0.2, 1.0, 3.0] {
-            let s = shear_stretch(at);
-            let mut best: f64 = 0.0;
-            for k in 0..20000 {
-                let th = k as f64 * std::f64::consts::TAU / 20000.0;
-                let (vx, vy) = (th.cos(), th.sin());
-                best = best.max(((vx - at * vy).powi(2) + vy * vy).sqrt());
+    fn speed2_bound_covers_the_whole_drift() {
+        for &d_at in &[0.0, 0.01, 0.1, 1.0, 3.0] {
+            for k in 0..360 {
+                let th = k as f64 * std::f64::consts::TAU / 360.0;
+                let (vx, vy) = (1.3 * th.cos(), 1.3 * th.sin());
+                let b = speed2_bound(vx, vy, d_at);
+                let mut best: f64 = 0.0;
+                for m in 0..=200 {
+                    let t = d_at * m as f64 / 200.0;
+                    best = best.max((vx - t * vy).powi(2) + vy * vy);
+                }
+                // Attained at an endpoint, so the bound is the exact maximum.
+                assert!(best <= b * (1.0 + 1e-14) && best >= b * (1.0 - 1e-14), "{d_at} {th}: {best} vs {b}");
             }
-            assert!(best <= s * (1.0 + 1e-12) && best > s * (1.0 - 1e-6), "{at}: {best} vs {s}");
         }
     }
 
@@ -129,6 +168,25 @@ mod tests {
             let dof = (n - 1) as f64;
             assert!((chi2 - dof).abs() < 5.0 * (2.0 * dof).sqrt() + 5.0, "n={n} chi2={chi2}");
         }
+        for &n in &[3u64, 1999] {
+            let t = lemire_threshold64(n);
+            assert_eq!(t as u128, (1u128 << 64) % n as u128);
+            let mut counts = vec![0u64; n as usize];
+            let draws = 2000 * n;
+            let mut got = 0;
+            while got < draws {
+                if let Some(k) = lemire_index64(rng.next_u64(), n, t) {
+                    counts[k as usize] += 1;
+                    got += 1;
+                }
+            }
+            let e = draws as f64 / n as f64;
+            let chi2: f64 = counts.iter().map(|&c| (c as f64 - e).powi(2) / e).sum();
+            let dof = (n - 1) as f64;
+            assert!((chi2 - dof).abs() < 5.0 * (2.0 * dof).sqrt() + 5.0, "n={n} chi2={chi2}");
+        }
+        assert_eq!(lemire_index64(u64::MAX, 10, lemire_threshold64(10)), Some(9));
+        assert_eq!(lemire_index64(0, 10, lemire_threshold64(10)), None);
         assert_eq!(lemire_index(u32::MAX, 10, lemire_threshold(10)), Some(9));
         assert_eq!(lemire_index(0, 10, lemire_threshold(10)), None);
     }

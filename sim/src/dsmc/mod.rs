@@ -11,38 +11,58 @@
 //!   collision rule eq. `collisionRule` and the cos-weighted impact direction;
 //! - between collisions the shear drift `dV_x/dt = -a V_y` acts exactly.
 //!
-//! Algorithm: thinning of a majorant Poisson process. Candidate events arrive
-//! at rate `R = N(N-1) chi sigma G / A`, where G bounds every |g_ij| for as
-//! long as R is used; a uniformly chosen pair is accepted with probability
-//! |g_ij| / G. The drift is free: each particle stores `W_x = V_x + a tau V_y`
-//! (constant between its collisions, tau = time since the last rebase), so
+//! Algorithm: thinning of a majorant Poisson process with per-particle
+//! speed bounds. Each particle stores `W_x = V_x + a tau V_y` (constant
+//! between its collisions, tau = time since the last rebase), so
 //! `V_x(tau) = W_x - a tau V_y` costs one multiply-add and no time stamp.
-//! G is a rigorous bound: `2 S s(a tau_end)`, S the largest speed at any
-//! particle's last update and `s` the largest stretch of a velocity by the
-//! drift ([`kernel::shear_stretch`]); S is raised by each collision and
-//! recomputed exactly at rebases, so the majorant tracks heating and cooling.
-//! Poisson processes are memoryless, so the pending candidate can be dropped
-//! whenever R changes or a sampling time is reached.
+//! `|V_i(tau)|^2` is a convex quadratic in tau, so its largest value up to the
+//! end of the rebase interval (a drift of REBASE_SHEAR) is at an endpoint
+//! ([`kernel::speed2_bound`]); this gives a bound `b_i = unit * bound[i]`
+//! valid until the next rebase, stored as an integer and recomputed only when
+//! particle i collides (and for all particles at rebases).
+//! Since `|g_ij| <= b_i + b_j`, candidates arrive at the rate
+//! `R = 2 chi sigma (N - 1) unit B' / A`, with `B'` an integer a little above
+//! `B = sum_i bound[i]` (exact integer sums): a candidate is kept with the
+//! exact integer probability `B / B'`, i is drawn with probability
+//! `bound[i] / B` (uniform i accepted with probability `bound[i] / 2^32`), j
+//! uniformly among the others, and the pair is accepted with probability
+//! `|g_ij| / (b_i + b_j)`. Summed over the two orders this proposes pair
+//! {i, j} at rate `2 chi sigma (b_i + b_j) / A`, so the accepted pairs collide
+//! at exactly the Boltzmann rate. R changes only when B exceeds B' or at a
+//! rebase, so the waiting times do not wait on the arithmetic of the latest
+//! collision; Poisson processes are memoryless, so a fresh waiting time is
+//! drawn after each change and at every stop.
 //!
 //! Output: the same [`Trajectory`] as the MD; `virial` and `homogeneity` are
 //! identically zero (no positions, no collisional transfer: the Boltzmann
-//! limit). `stats.events` counts candidate pairs (accepted or not).
+//! limit). `stats.events` counts candidate pairs (accepted or not); the
+//! draws that select i are not counted.
 
 pub mod kernel;
 
 use crate::{MomentSums, Homogeneity, RunSpec, Sample, SampleEvery, SimError, Trajectory, TrajectoryStats};
-use kernel::{collision_impulse, lemire_index, lemire_threshold, shear_stretch, unit_f64};
+use kernel::{
+    impact_direction, impulse_along, lemire_index, lemire_index64, lemire_threshold, lemire_threshold64, speed2_bound,
+    unit_f64,
+};
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, Exp1, StandardNormal};
 
 pub use kernel::enskog_chi_2d;
 
-/// Drift allowed between exact recomputations of the majorant's speed bound
-/// (a tau); the bound is inflated by at most `shear_stretch(REBASE_SHEAR)`.
-const REBASE_SHEAR: f64 = 0.1;
-/// Length (in a tau) of the pieces over which G is held constant.
-const BOUND_SHEAR: f64 = 0.01;
+/// Drift (a tau) per rebase interval: the speed bounds hold until its end, so
+/// a longer interval loosens them and a shorter one rebases more often.
+const REBASE_SHEAR: f64 = 0.3;
+/// Largest integer speed bound: 32 bits, so that one u64 draw gives both the
+/// index of i and its exact acceptance test.
+const BOUND_CAP: u64 = u32::MAX as u64;
+/// Clamp of a collision's bound in units (a plain number above BOUND_CAP).
+const BOUND_CLAMP: f64 = (1u64 << 40) as f64;
+/// Relative safety margin of every speed bound against rounding.
+const BOUND_MARGIN: f64 = 1.0 + 1e-12;
+/// `rate_total` exceeds the bounds' sum by 1/RATE_TOTAL_SLACK when set.
+const RATE_TOTAL_SLACK: u64 = 64;
 /// Progress callback period, in collisions.
 const PROGRESS_EVERY: u64 = 1 << 16;
 
@@ -61,6 +81,7 @@ pub fn run(spec: &RunSpec, seed: u64, progress: &(dyn Fn(u64) + Sync)) -> Result
     // Two streams (clock; pair and acceptance) so that the serial state
     // updates of the generator overlap in the hot loop.
     let mut streams = Streams { clock: Xoshiro256PlusPlus::seed_from_u64(rng.next_u64()), pair: rng };
+    gas.next_impact = impact_direction(2.0 * unit_f64(streams.pair.next_u64()) - 1.0);
     gas.run(spec, &mut streams, progress)
 }
 
@@ -70,25 +91,40 @@ struct Streams {
     pair: Xoshiro256PlusPlus,
 }
 
-/// The N velocities and the clocks of the majorant.
+/// The N velocities and the speed bounds of the majorant.
 struct Gas {
-    /// [W_x, V_y] per particle (array of pairs: one cache line per particle).
+    /// [W_x, V_y] per particle (array of pairs: one cache line per particle;
+    /// measured faster than two arrays when the core is shared).
     w: Vec<[f64; 2]>,
+    /// |V_i(tau)| <= unit * bound[i] until the end of the rebase interval.
+    bound: Vec<u32>,
+    /// Exact sum of `bound` (< 2^64 since N < 2^32).
+    bound_total: u64,
+    /// A rebase rescales the unit once the sum falls below this (cooling).
+    rescale_below: u64,
+    /// The candidate rate is built on `rate_total >= bound_total` (B' in the
+    /// module doc), and a candidate is kept with probability
+    /// `bound_total / rate_total`.
+    rate_total: u64,
+    /// `lemire_threshold64(rate_total)`.
+    rate_total_threshold: u64,
+    unit: f64,
+    /// BOUND_MARGIN / unit: speed to (real-valued) bound units.
+    to_units: f64,
     shear: f64,
     q: f64,
     /// Absolute time of the last rebase and time since it.
     t0: f64,
     tau: f64,
-    /// Squared speed bound S^2 (see module doc).
-    s2: f64,
-    /// Rate per unit majorant speed: N(N-1) chi sigma / A.
+    /// a tau at the end of the rebase interval (0 without shear: no drift).
+    at_end: f64,
+    /// Candidate rate per unit of summed speed bound: 2 chi sigma (N - 1) / A.
     rate_per_speed: f64,
-    /// Current majorant G^2 and candidate rate R.
-    g2max: f64,
-    rate: f64,
-    /// End (in tau) of the piece over which G is constant.
-    tau_bound_end: f64,
-    collisions_at_rebase: u64,
+    /// Impact direction of the next collision, drawn ahead (see [`kernel::impact_direction`]).
+    next_impact: (f64, f64),
+    /// A collision produced a bound above BOUND_CAP, or the gas cooled
+    /// enough to waste draws: rebase before drawing again.
+    needs_rebase: bool,
 }
 
 impl Gas {
@@ -114,19 +150,24 @@ impl Gas {
         }
         let area = n as f64 / s.density;
         let mut gas = Gas {
+            bound: vec![0; n],
+            bound_total: 0,
+            rescale_below: 0,
+            rate_total: 0,
+            rate_total_threshold: 0,
+            unit: 0.0,
+            to_units: 0.0,
             w,
             shear: s.shear_rate,
             q: 0.5 * (1.0 + s.alpha),
             t0: 0.0,
             tau: 0.0,
-            s2: 0.0,
-            rate_per_speed: n as f64 * (n as f64 - 1.0) * spec.collision_rate_factor / area,
-            g2max: 0.0,
-            rate: 0.0,
-            tau_bound_end: 0.0,
-            collisions_at_rebase: 0,
+            at_end: if s.shear_rate > 0.0 { s.shear_rate * (REBASE_SHEAR / s.shear_rate) } else { 0.0 },
+            rate_per_speed: 2.0 * (n as f64 - 1.0) * spec.collision_rate_factor / area,
+            needs_rebase: false,
+            next_impact: (1.0, 0.0), // drawn in `run`
         };
-        gas.rebase(0, None);
+        gas.rebase();
         gas
     }
 
@@ -135,64 +176,55 @@ impl Gas {
         self.t0 + self.tau
     }
 
-    /// Brings W_x to the current time (tau = 0), recomputes S exactly and,
-    /// if asked, the moment totals in the same pass.
-    fn rebase(&mut self, collisions: u64, moments: Option<&mut MomentSums>) {
+    /// Sets the candidate rate's total a little above the bounds' sum.
+    fn raise_rate_total(&mut self) {
+        let t = self.bound_total.saturating_add(self.bound_total / RATE_TOTAL_SLACK).max(1);
+        self.rate_total = t;
+        self.rate_total_threshold = lemire_threshold64(t);
+    }
+
+    /// Brings W_x to the current time (tau = 0), starts a rebase interval and
+    /// recomputes every speed bound for it, with the unit set by the largest.
+    fn rebase(&mut self) {
         let at = self.shear * self.tau;
-        let mut s2: f64 = 0.0;
-        match moments {
-            Some(m) => {
-                for v in &mut self.w {
-                    v[0] -= at * v[1];
-                    m.add(v[0], v[1]);
-                    s2 = s2.max(v[0] * v[0] + v[1] * v[1]);
-                }
-            }
-            None => {
-                // Four independent maxima so the loop is not one long dependency chain.
-                let mut m = [0.0f64; 4];
-                let mut chunks = self.w.chunks_exact_mut(4);
-                for c in &mut chunks {
-                    for (v, mk) in c.iter_mut().zip(m.iter_mut()) {
-                        v[0] -= at * v[1];
-                        let x = v[0] * v[0] + v[1] * v[1];
-                        if x > *mk {
-                            *mk = x;
-                        }
-                    }
-                }
-                for v in chunks.into_remainder() {
-                    v[0] -= at * v[1];
-                    s2 = s2.max(v[0] * v[0] + v[1] * v[1]);
-                }
-                s2 = m.iter().fold(s2, |a, &b| a.max(b));
+        let at_end = self.at_end;
+        // kernel::speed2_bound with a plain max (speeds are finite).
+        let s2b = |v: [f64; 2]| {
+            let vy2 = v[1] * v[1];
+            let ve = v[0] - at_end * v[1];
+            fmax(v[0] * v[0] + vy2, ve * ve + vy2)
+        };
+        // Four independent maxima so the loop is not one long dependency chain.
+        let mut m = [0.0f64; 4];
+        let mut chunks = self.w.chunks_exact_mut(4);
+        for c in &mut chunks {
+            for (v, mk) in c.iter_mut().zip(m.iter_mut()) {
+                v[0] -= at * v[1];
+                *mk = fmax(*mk, s2b(*v));
             }
         }
+        for v in chunks.into_remainder() {
+            v[0] -= at * v[1];
+            m[0] = fmax(m[0], s2b(*v));
+        }
+        let s2 = fmax(fmax(m[0], m[1]), fmax(m[2], m[3]));
+        // The largest bound maps to at most BOUND_CAP - 1 whatever the rounding.
+        self.unit = s2.sqrt() * BOUND_MARGIN / (BOUND_CAP - 2) as f64;
+        self.to_units = BOUND_MARGIN / self.unit;
+        let to_units = self.to_units;
+        let mut total = 0u64;
+        for (b, &v) in self.bound.iter_mut().zip(&self.w) {
+            // At most BOUND_CAP - 1 by the choice of unit; the clamp is for safety.
+            let k = bound_units(s2b(v), to_units, (BOUND_CAP - 2) as f64);
+            *b = k as u32;
+            total += k;
+        }
+        self.bound_total = total;
+        self.rescale_below = total - total / 4;
+        self.raise_rate_total();
+        self.needs_rebase = false;
         self.t0 += self.tau;
         self.tau = 0.0;
-        self.s2 = s2;
-        self.collisions_at_rebase = collisions;
-        self.new_bound_piece();
-    }
-
-    /// Starts a piece of constant majorant G = 2 S s(a tau_end).
-    fn new_bound_piece(&mut self) {
-        self.tau_bound_end = if self.shear > 0.0 { self.tau + BOUND_SHEAR / self.shear } else { f64::INFINITY };
-        self.update_majorant();
-    }
-
-    #[inline]
-    fn update_majorant(&mut self) {
-        // The largest tau this piece can reach: its end or the next rebase.
-        let stretch = if self.shear > 0.0 {
-            shear_stretch((self.shear * self.tau_bound_end).min(REBASE_SHEAR))
-        } else {
-            1.0
-        };
-        // Tiny relative safety margin against rounding in |g| <= 2 S s.
-        let g = 2.0 * self.s2.sqrt() * stretch * (1.0 + 1e-12);
-        self.g2max = g * g;
-        self.rate = self.rate_per_speed * g;
     }
 
     fn run(
@@ -206,7 +238,6 @@ impl Gas {
         let transient_end = (spec.transient_collisions_per_particle * half_n).round() as u64;
         let window_len = (spec.measure_collisions_per_particle * half_n).round().max(1.0) as u64;
         let window_end = transient_end + window_len;
-        let rebase_every = (n as u64 / 2).max(1);
         let tau_rebase = if self.shear > 0.0 { REBASE_SHEAR / self.shear } else { f64::INFINITY };
 
 
@@ -252,15 +283,15 @@ impl Gas {
                 &mut next_sample_count, &mut next_sample_time);
         }
 
-        let next_count_stop = |in_window: bool, next_sample_count: u64, collisions_at_rebase: u64, next_progress: u64| {
+        let next_count_stop = |in_window: bool, next_sample_count: u64, next_progress: u64| {
             let phase_end = if in_window { window_end } else { transient_end };
-            phase_end.min(next_sample_count).min(collisions_at_rebase + rebase_every).min(next_progress)
+            phase_end.min(next_sample_count).min(next_progress)
         };
-        let mut count_stop = next_count_stop(in_window, next_sample_count, self.collisions_at_rebase, next_progress);
+        let mut count_stop = next_count_stop(in_window, next_sample_count, next_progress);
 
         loop {
-            // The three clocks, in tau: majorant piece, rebase, sampling time.
-            let stops = [self.tau_bound_end, tau_rebase, next_sample_time - self.t0];
+            // The two clocks, in tau: end of the rebase interval, sampling time.
+            let stops = [tau_rebase, next_sample_time - self.t0];
             let (which, tau_stop) = stops
                 .iter()
                 .copied()
@@ -272,9 +303,12 @@ impl Gas {
             let (done, cand, hit_time) = self.collide_until(rng, tau_stop, count_stop - collisions)?;
             collisions += done;
             events += cand;
+            if self.needs_rebase {
+                self.rebase();
+            }
             if hit_time {
                 match which {
-                    2 => {
+                    1 => {
                         let s = self.sample(collisions, transient_end, window_t0);
                         samples.push(s);
                         k_sample += 1;
@@ -282,8 +316,7 @@ impl Gas {
                             next_sample_time = window_t0 + k_sample as f64 * dts;
                         }
                     }
-                    1 => self.rebase(collisions, None),
-                    _ => self.new_bound_piece(),
+                    _ => self.rebase(),
                 }
                 continue;
             }
@@ -307,10 +340,7 @@ impl Gas {
             if in_window && collisions >= window_end {
                 break;
             }
-            if collisions >= self.collisions_at_rebase + rebase_every {
-                self.rebase(collisions, None);
-            }
-            count_stop = next_count_stop(in_window, next_sample_count, self.collisions_at_rebase, next_progress);
+            count_stop = next_count_stop(in_window, next_sample_count, next_progress);
         }
         progress(collisions);
         let stats = TrajectoryStats {
@@ -324,8 +354,9 @@ impl Gas {
     }
 
     /// The hot loop: candidates and collisions until the time `tau_stop`
-    /// (returns `hit_time = true`, with tau = tau_stop) or until `max_collisions`
-    /// collisions. Returns (collisions, candidates, hit_time).
+    /// (returns `hit_time = true`, with tau = tau_stop), until `max_collisions`
+    /// collisions, or until a collision sets `needs_rebase`.
+    /// Returns (collisions, candidates, hit_time).
     #[inline(never)]
     fn collide_until(
         &mut self,
@@ -335,20 +366,21 @@ impl Gas {
     ) -> Result<(u64, u64, bool), SimError> {
         let n = self.w.len() as u32;
         let (thr_i, thr_j) = (lemire_threshold(n), lemire_threshold(n - 1));
-        let (shear, q) = (self.shear, self.q);
+        let (shear, q, at_end, unit, to_units) = (self.shear, self.q, self.at_end, self.unit, self.to_units);
         let mut tau = self.tau;
         let mut done = 0u64;
         let mut cand = 0u64;
         loop {
-            if !(self.rate > 0.0 && self.rate.is_finite()) {
+            let rate = self.rate_per_speed * unit * self.rate_total as f64;
+            if !(rate > 0.0 && rate.is_finite()) {
                 return Err(SimError::Internal(format!(
-                    "dsmc majorant rate {} (speed bound^2 {}) at t = {}: the gas has no thermal motion",
-                    self.rate, self.s2, self.t0 + tau
+                    "dsmc majorant rate {rate} (speed unit {unit}) at t = {}: the gas has no thermal motion",
+                    self.t0 + tau
                 )));
             }
-            let inv_rate = 1.0 / self.rate;
-            let g2max = self.g2max;
-            // Inner loop: G fixed until a collision raises S.
+            let inv_rate = 1.0 / rate;
+            let (rate_total, rate_thr) = (self.rate_total, self.rate_total_threshold);
+            // Inner loop: R fixed until a collision raises the bounds' sum past rate_total.
             loop {
                 let dt = <Exp1 as Distribution<f64>>::sample(&Exp1, &mut rng.clock) * inv_rate;
                 tau += dt;
@@ -357,12 +389,32 @@ impl Gas {
                     self.tau = tau_stop;
                     return Ok((done, cand, true));
                 }
+                // Kept with probability bound_total / rate_total (exact integers).
+                let r = loop {
+                    if let Some(r) = lemire_index64(rng.pair.next_u64(), rate_total, rate_thr) {
+                        break r;
+                    }
+                };
+                if r >= self.bound_total {
+                    continue;
+                }
                 cand += 1;
-                let bits = rng.pair.next_u64();
-                let (Some(i), Some(mut j)) =
-                    (lemire_index((bits >> 32) as u32, n, thr_i), lemire_index(bits as u32, n - 1, thr_j))
-                else {
-                    continue; // rejected index draw (prob ~ 1e-6): a fresh candidate
+                // i with probability bound[i] / B: uniform i (high 32 bits),
+                // kept with probability bound[i] / 2^32 (low 32 bits).
+                let i = loop {
+                    let bits = rng.pair.next_u64();
+                    if let Some(i) = lemire_index((bits >> 32) as u32, n, thr_i)
+                        && (bits as u32) < self.bound[i]
+                    {
+                        break i;
+                    }
+                };
+                // j uniform among the others. A rejected index draw (prob < N / 2^32)
+                // is redrawn: dropping the candidate would thin the rate by that much.
+                let mut j = loop {
+                    if let Some(j) = lemire_index((rng.pair.next_u64() >> 32) as u32, n - 1, thr_j) {
+                        break j;
+                    }
                 };
                 if j >= i {
                     j += 1;
@@ -374,6 +426,9 @@ impl Gas {
                 let gx = vxi - vxj;
                 let gy = wi[1] - wj[1];
                 let g2 = gx * gx + gy * gy;
+                let (bi, bj) = (self.bound[i] as u64, self.bound[j] as u64);
+                let gmax = (bi + bj) as f64 * unit;
+                let g2max = gmax * gmax;
                 let u = unit_f64(rng.pair.next_u64());
                 if u * u * g2max >= g2 {
                     continue;
@@ -384,35 +439,45 @@ impl Gas {
                         self.t0 + tau
                     )));
                 }
-                // Accepted: collide with a cos-weighted impact direction.
-                let us = 2.0 * unit_f64(rng.pair.next_u64()) - 1.0;
-                let (dx, dy) = collision_impulse(gx, gy, us, q);
+                // Accepted: collide with a cos-weighted impact direction, drawn
+                // ahead so that its square root is off the collision's critical path.
+                let (dx, dy) = impulse_along(gx, gy, self.next_impact, q);
+                self.next_impact = impact_direction(2.0 * unit_f64(rng.pair.next_u64()) - 1.0);
                 let (vxi, vyi) = (vxi - dx, wi[1] - dy);
                 let (vxj, vyj) = (vxj + dx, wj[1] + dy);
-                self.w[i] = [vxi + at * vyi, vyi];
-                self.w[j] = [vxj + at * vyj, vyj];
+                let (wxi, wxj) = (vxi + at * vyi, vxj + at * vyj);
+                self.w[i] = [wxi, vyi];
+                self.w[j] = [wxj, vyj];
+                // New bounds from now (V) to the end of the interval (W_x - a tau_end V_y).
+                // Clamped far above BOUND_CAP: an overflow is detected below.
+                let ki = bound_units(speed2_bound(vxi, vyi, at_end - at), to_units, BOUND_CLAMP);
+                let kj = bound_units(speed2_bound(vxj, vyj, at_end - at), to_units, BOUND_CLAMP);
+                self.bound[i] = ki.min(BOUND_CAP) as u32;
+                self.bound[j] = kj.min(BOUND_CAP) as u32;
+                self.bound_total = self.bound_total - bi - bj + ki.min(BOUND_CAP) + kj.min(BOUND_CAP);
                 done += 1;
-                let s2 = (vxi * vxi + vyi * vyi).max(vxj * vxj + vyj * vyj);
-                let raised = s2 > self.s2;
-                if raised {
-                    self.s2 = s2;
-                    self.update_majorant();
+                if ki.max(kj) > BOUND_CAP || self.bound_total < self.rescale_below {
+                    self.needs_rebase = true;
                 }
-                if done == max_collisions {
+                if done == max_collisions || self.needs_rebase {
                     self.tau = tau;
                     return Ok((done, cand, false));
                 }
-                if raised {
+                if self.bound_total > rate_total {
+                    self.raise_rate_total();
                     break;
                 }
             }
         }
     }
 
-    /// Moment totals at the current time (rebases in the same pass).
-    fn sample(&mut self, collisions: u64, transient_end: u64, window_t0: f64) -> Sample {
+    /// Moment totals at the current time (the state is left as it is).
+    fn sample(&self, collisions: u64, transient_end: u64, window_t0: f64) -> Sample {
+        let at = self.shear * self.tau;
         let mut m = MomentSums::default();
-        self.rebase(collisions, Some(&mut m));
+        for v in &self.w {
+            m.add(v[0] - at * v[1], v[1]);
+        }
         Sample {
             time: self.time() - window_t0,
             collisions: collisions - transient_end.min(collisions),
@@ -421,4 +486,21 @@ impl Gas {
             homogeneity: Homogeneity::default(),
         }
     }
+}
+
+/// max(a, b) as one instruction (no NaN special case: speeds are finite).
+#[inline(always)]
+fn fmax(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
+}
+
+/// Integer bound (in units of `1 / to_units`, margin included) on a speed
+/// whose square is at most `s2`, clamped to `limit + 1`: `round(x + 1) >= x`,
+/// rounded by adding 2^52 (exact integer arithmetic in f64, which SSE2
+/// vectorizes; x86-64 has no packed f64-to-integer conversion).
+#[inline(always)]
+fn bound_units(s2: f64, to_units: f64, limit: f64) -> u64 {
+    const TWO52: f64 = 4_503_599_627_370_496.0;
+    let x = (s2.sqrt() * to_units).min(limit);
+    (x + (TWO52 + 1.0)).to_bits() - TWO52.to_bits()
 }
