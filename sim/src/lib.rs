@@ -23,13 +23,15 @@ pub use params::{Engine, RunSpec, SampleEvery, SystemParams};
 /// Version of the EDMD engine's numerical behaviour. Bump it whenever a
 /// change can alter any number it simulates: it is part of the pipeline's
 /// run-cache key of every EDMD run (see [`Engine::version`]). v3: the
-/// homogeneity modes from tabulated phases (last-bit differences).
+/// homogeneity modes from tabulated phases, and sums over disks in cell
+/// order (last-bit differences; the trajectories are those of v2).
 pub const EDMD_VERSION: u32 = 3;
 
 /// Version of the DSMC engine's numerical behaviour (same rule as
 /// [`EDMD_VERSION`]; the two are kept apart so that a change to one engine
-/// keeps the other's cached runs).
-pub const DSMC_VERSION: u32 = 2;
+/// keeps the other's cached runs). v3: per-particle speed bounds in the
+/// majorant (a different random stream).
+pub const DSMC_VERSION: u32 = 3;
 
 impl Engine {
     /// The engine's version ([`EDMD_VERSION`] or [`DSMC_VERSION`]).
