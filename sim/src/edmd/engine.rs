@@ -8,6 +8,13 @@
 //! one exit time; two full 3x3 predictions (~9 pair tests); queue updates;
 //! and one full re-prediction of every disk per unit strain (each pair tested
 //! once, see `predict_all`). No allocation happens in the event loop.
+//!
+//! The loop is bound by memory latency (about 12 first-level cache misses
+//! per event) and by mispredicted branches, not by arithmetic, which shapes
+//! the code: the pair, exit and crossing kernels select instead of branching
+//! on coin-toss conditions (cachegrind: 125 -> 78 mispredicts per
+//! collision), lists have sentinels, a disk's state and pending times share
+//! one cache line, and disks are renumbered in cell order at each rebuild.
 
 use super::cells::CellGrid;
 use super::collision::{collision_impulse, contact_time, select};
