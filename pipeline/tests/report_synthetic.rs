@@ -91,6 +91,8 @@ fn fixture(name: &str) -> Fixture {
             let mut rows = Vec::new();
             for run in &f.runs {
                 let run = figs.runs.resolve(run, Profile::Quick).unwrap();
+                // each run's series under its own source name, as `reduce` writes it
+                let source = run.source.clone();
                 for (i, &a) in run.alpha.iter().enumerate() {
                     if spec.alpha.as_ref().is_some_and(|l| !l.iter().any(|x| (x - a).abs() < 1e-12)) {
                         continue;
@@ -103,14 +105,14 @@ fn fixture(name: &str) -> Fixture {
                             for l in 0..=242 {
                                 let s = l as f64 * 0.1037;
                                 let (v, err) = if l == 0 && q.ends_with("_norm") { (1.0, 0.0) } else { (theory_value("paper", q, a, Some(s)) + target_z(q, a, l) * e, e) };
-                                rows.push(ReducedRow { source: "md".into(), alpha: a, quantity: q.into(), s: Some(s), value: v, stderr: Some(err), n_traj: 16 });
+                                rows.push(ReducedRow { source: source.clone(), alpha: a, quantity: q.into(), s: Some(s), value: v, stderr: Some(err), n_traj: 16 });
                             }
                         } else {
                             let v = theory_value("paper", q, a, None) + target_z(q, a, i) * e;
-                            rows.push(ReducedRow { source: "md".into(), alpha: a, quantity: q.into(), s: None, value: v, stderr: Some(e), n_traj: 16 });
+                            rows.push(ReducedRow { source: source.clone(), alpha: a, quantity: q.into(), s: None, value: v, stderr: Some(e), n_traj: 16 });
                         }
                     }
-                    rows.push(ReducedRow { source: "md".into(), alpha: a, quantity: "n_unstable".into(), s: None, value: (i % 2) as f64, stderr: None, n_traj: 16 });
+                    rows.push(ReducedRow { source: source.clone(), alpha: a, quantity: "n_unstable".into(), s: None, value: (i % 2) as f64, stderr: None, n_traj: 16 });
                 }
             }
             table::write_reduced(&rows, &dir.join("data/reduced").join(&spec.name)).unwrap();

@@ -521,18 +521,59 @@ impl<Q: EventQueue> System<Q> {
     #[inline]
     fn scan_stencil(&self, i: usize) -> (f64, u32, u32) {
         let pi = self.body[i].p;
+        let (best, partner) = self.scan_cells(&pi, self.stencil(i), (f64::INFINITY, u32::MAX));
+        (best, partner, self.count_of(partner))
+    }
+
+    /// The 3x3 block of cells around i's cell.
+    #[inline]
+    fn stencil(&self, i: usize) -> [usize; 9] {
         let g = &self.grid;
         let (cx, cy) = g.coords_of(i);
         let cols = CellGrid::around(cx, g.nx);
         let rows = CellGrid::around(cy, g.ny).map(|r| r * g.nx);
-        let cells = [
+        [
             rows[0] + cols[0], rows[0] + cols[1], rows[0] + cols[2],
             rows[1] + cols[0], rows[1] + cols[1], rows[1] + cols[2],
             rows[2] + cols[0], rows[2] + cols[1], rows[2] + cols[2],
-        ];
-        let (best, partner) = self.scan_cells(&pi, cells, (f64::INFINITY, u32::MAX));
-        let pc = if partner != u32::MAX { self.count[partner as usize] } else { 0 };
-        (best, partner, pc)
+        ]
+    }
+
+    /// Collision count of a predicted partner (0 for none).
+    #[inline]
+    fn count_of(&self, partner: u32) -> u32 {
+        if partner != u32::MAX { self.count[partner as usize] } else { 0 }
+    }
+
+    /// [`System::scan_stencil`] of two disks in the same cell (a pair that
+    /// has just collided, mostly) in one walk over their common block: each
+    /// disk met is streamed once and tested against both, and the lists are
+    /// walked once. Same results as two scans, bit for bit.
+    fn scan_stencil_pair(&self, i: usize, j: usize) -> [(f64, u32, u32); 2] {
+        debug_assert_eq!(self.grid.cell_of(i), self.grid.cell_of(j));
+        let (pi, pj) = (self.body[i].p, self.body[j].p);
+        let gamma = self.frame.gamma(self.now);
+        let (mut bi, mut ki) = (f64::INFINITY, u32::MAX);
+        let (mut bj, mut kj) = (f64::INFINITY, u32::MAX);
+        for c in self.stencil(i) {
+            let end = self.grid.end(c);
+            let mut k = self.grid.head(c);
+            while k != end {
+                let pk = self.frame.stream(&self.body[k as usize].p, self.now);
+                let (r, g) = self.frame.relative(&pi, &pk, gamma);
+                let t = self.now + contact_time(r, g);
+                let better = t < bi;
+                bi = select(better, t, bi);
+                ki = select(better, k, ki);
+                let (r, g) = self.frame.relative(&pj, &pk, gamma);
+                let t = self.now + contact_time(r, g);
+                let better = t < bj;
+                bj = select(better, t, bj);
+                kj = select(better, k, kj);
+                k = self.grid.next(k as usize);
+            }
+        }
+        [(bi, ki, self.count_of(ki)), (bj, kj, self.count_of(kj))]
     }
 
     /// Earliest collision of i (at `now`, state `pi`) with the disks of
@@ -562,7 +603,12 @@ impl<Q: EventQueue> System<Q> {
     /// Full prediction for i (already streamed to `now`): earliest collision
     /// over the 3x3 block and next cell crossing. Returns the event time.
     fn predict(&mut self, i: usize) -> f64 {
-        let (best, partner, pc) = self.scan_stencil(i);
+        let scan = self.scan_stencil(i);
+        self.predict_with(i, scan)
+    }
+
+    /// [`System::predict`] with the collision scan already done.
+    fn predict_with(&mut self, i: usize, (best, partner, pc): (f64, u32, u32)) -> f64 {
         let (tx, sx) = self.exit_xi(i);
         let (ty, sy) = self.exit_eta(i);
         let pe = Pending { coll_t: best, partner, partner_count: pc, exit: [tx, ty] };
@@ -630,9 +676,13 @@ impl<Q: EventQueue> System<Q> {
             }
             b.last = t;
         }
-        let ti = self.predict(i);
+        let (ti, tj) = if self.grid.cell_of(i) == self.grid.cell_of(j) {
+            let [si, sj] = self.scan_stencil_pair(i, j);
+            (self.predict_with(i, si), self.predict_with(j, sj))
+        } else {
+            (self.predict(i), self.predict(j))
+        };
         self.queue.set(i, ti);
-        let tj = self.predict(j);
         self.queue.set(j, tj);
         Ok(())
     }
