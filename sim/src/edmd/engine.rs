@@ -553,27 +553,18 @@ impl<Q: EventQueue> System<Q> {
         debug_assert_eq!(self.grid.cell_of(i), self.grid.cell_of(j));
         let (pi, pj) = (self.body[i].p, self.body[j].p);
         let gamma = self.frame.gamma(self.now);
-        let (mut bi, mut ki) = (f64::INFINITY, u32::MAX);
-        let (mut bj, mut kj) = (f64::INFINITY, u32::MAX);
+        let (mut best_i, mut best_j) = ((f64::INFINITY, u32::MAX), (f64::INFINITY, u32::MAX));
         for c in self.stencil(i) {
             let end = self.grid.end(c);
             let mut k = self.grid.head(c);
             while k != end {
                 let pk = self.frame.stream(&self.body[k as usize].p, self.now);
-                let (r, g) = self.frame.relative(&pi, &pk, gamma);
-                let t = self.now + contact_time(r, g);
-                let better = t < bi;
-                bi = select(better, t, bi);
-                ki = select(better, k, ki);
-                let (r, g) = self.frame.relative(&pj, &pk, gamma);
-                let t = self.now + contact_time(r, g);
-                let better = t < bj;
-                bj = select(better, t, bj);
-                kj = select(better, k, kj);
+                keep_earlier(&mut best_i, contact_at(&self.frame, self.now, &pi, &pk, gamma), k);
+                keep_earlier(&mut best_j, contact_at(&self.frame, self.now, &pj, &pk, gamma), k);
                 k = self.grid.next(k as usize);
             }
         }
-        [(bi, ki, self.count_of(ki)), (bj, kj, self.count_of(kj))]
+        [(best_i.0, best_i.1, self.count_of(best_i.1)), (best_j.0, best_j.1, self.count_of(best_j.1))]
     }
 
     /// Earliest collision of i (at `now`, state `pi`) with the disks of
@@ -582,7 +573,7 @@ impl<Q: EventQueue> System<Q> {
     fn scan_cells<const K: usize>(&self, pi: &Particle, cells: [usize; K], best: (f64, u32)) -> (f64, u32) {
         debug_assert_eq!(pi.t, self.now);
         let gamma = self.frame.gamma(self.now);
-        let (mut bt, mut partner) = best;
+        let mut best = best;
         for c in cells {
             let end = self.grid.end(c);
             let mut j = self.grid.head(c);
@@ -590,14 +581,11 @@ impl<Q: EventQueue> System<Q> {
                 let ju = j as usize;
                 // i itself is met too (no test for it): streamed to `now` it is
                 // at zero separation, and contact_time(0, 0) is infinite.
-                let t = pair_time(&self.frame, self.now, pi, &self.body[ju].p, gamma);
-                let better = t < bt;
-                bt = select(better, t, bt);
-                partner = select(better, j, partner);
+                keep_earlier(&mut best, pair_time(&self.frame, self.now, pi, &self.body[ju].p, gamma), j);
                 j = self.grid.next(ju);
             }
         }
-        (bt, partner)
+        best
     }
 
     /// Full prediction for i (already streamed to `now`): earliest collision
@@ -929,9 +917,21 @@ fn rotate((ca, sa): (f64, f64), x: f64, terms: usize) -> (f64, f64) {
 /// `pj` streamed there.
 #[inline(always)]
 fn pair_time(frame: &ShearFrame, now: f64, pi: &Particle, pj: &Particle, gamma: f64) -> f64 {
-    let pj = frame.stream(pj, now);
-    let (r, g) = frame.relative(pi, &pj, gamma);
+    contact_at(frame, now, pi, &frame.stream(pj, now), gamma)
+}
+
+/// Contact time (absolute) of two disks both at `now`.
+#[inline(always)]
+fn contact_at(frame: &ShearFrame, now: f64, pi: &Particle, pj: &Particle, gamma: f64) -> f64 {
+    let (r, g) = frame.relative(pi, pj, gamma);
     now + contact_time(r, g)
+}
+
+/// Keeps (t, k) in `best` = (time, partner) if t is earlier, without a branch.
+#[inline(always)]
+fn keep_earlier(best: &mut (f64, u32), t: f64, k: u32) {
+    let better = t < best.0;
+    *best = (select(better, t, best.0), select(better, k, best.1));
 }
 
 #[cfg(test)]
