@@ -101,7 +101,7 @@ fn shear_energy_balance_checks_lees_edwards() {
     assert!(((e1 - e0) + a * kin).abs() > 0.05 * (e1 - e0).abs());
 }
 
-/// Test 4 lives in edmd_steady.rs.
+// Test 4 lives in edmd_steady.rs.
 
 /// Test 5: alpha = 1, forward under shear, then V -> -V and a -> -a, back for
 /// the same time: the positions return (across several strain remaps).
