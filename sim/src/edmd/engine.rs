@@ -789,26 +789,34 @@ impl<Q: EventQueue> System<Q> {
     /// memory. The event loop is bound by memory latency, and without this
     /// the slots of neighbours are random, so that nearly every disk a scan
     /// touches is a cache miss (worst at large N). Only the per-disk state
-    /// that survives a rebuild is moved; predictions are redone anyway.
+    /// that survives a rebuild is moved (predictions are redone anyway), and
+    /// the cell lists are rebuilt in the new numbering.
     fn renumber_by_cell(&mut self) {
         let n = self.body.len();
         let cells = self.grid.nx * self.grid.ny;
-        // counting sort by cell, stable in the current slot order
+        // each disk located once; counting sort by cell, stable in slot order
+        let located = &mut self.scratch_u32;
+        located.clear();
+        located.extend(self.body.iter().map(|b| self.grid.locate(b.p.xi, b.p.eta) as u32));
         let start = &mut self.cell_start;
         start.clear();
         start.resize(cells + 1, 0);
-        for b in &self.body {
-            start[self.grid.locate(b.p.xi, b.p.eta) + 1] += 1;
+        for &c in located.iter() {
+            start[c as usize + 1] += 1;
         }
         for c in 0..cells {
             start[c + 1] += start[c];
         }
         let order = &mut self.order;
         order.resize(n, 0);
-        for (k, b) in self.body.iter().enumerate() {
-            let c = self.grid.locate(b.p.xi, b.p.eta);
-            order[start[c] as usize] = k as u32;
-            start[c] += 1;
+        for (k, &c) in located.iter().enumerate() {
+            order[start[c as usize] as usize] = k as u32;
+            start[c as usize] += 1;
+        }
+        // rebin in the new numbering: slot k holds the disk located[order[k]]
+        self.grid.clear();
+        for (k, &old) in order.iter().enumerate() {
+            self.grid.insert(k, located[old as usize] as usize);
         }
         permute(&mut self.body, order, &mut self.scratch_body);
         permute(&mut self.count, order, &mut self.scratch_u32);
@@ -843,11 +851,6 @@ impl<Q: EventQueue> System<Q> {
         self.now = 0.0;
         self.last_event_time = 0.0;
         self.renumber_by_cell();
-        self.grid.clear();
-        for i in 0..self.body.len() {
-            let c = self.grid.locate(self.body[i].p.xi, self.body[i].p.eta);
-            self.grid.insert(i, c);
-        }
         self.predict_all();
         self.queue.rebuild(&self.times, 0.0, rate);
         self.next_remap =
