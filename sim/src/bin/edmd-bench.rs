@@ -7,7 +7,8 @@
 //!  [--warmup 50] [--seed 1] [--scan]`
 //! The last line is one JSON object (with `--scan`, one JSON line per N);
 //! `fingerprint` hashes the bits of the final state, so two builds follow the
-//! same trajectory bit for bit iff their fingerprints agree.
+//! same trajectory bit for bit iff their fingerprints agree; `sample_us` is
+//! the wall time of one sample's observables (`System::observables`).
 //!
 //! Wall time on a shared machine is noisy; instruction counts are not:
 //! `valgrind --tool=callgrind edmd-bench --warmup 2 --collisions-per-particle C`
@@ -101,8 +102,15 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<String, sim::S
     let m = sys.moments();
     let (nx, ny) = sys.cells();
     let fp = fingerprint(&sys);
+    // cost of one sample's observables (what `run` records per sample)
+    let reps = 200;
+    let t_sample = Instant::now();
+    for _ in 0..reps {
+        std::hint::black_box(sys.observables());
+    }
+    let sample_us = t_sample.elapsed().as_secs_f64() / reps as f64 * 1e6;
     Ok(format!(
-        "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"cpu_seconds\":{},\"collisions_per_cpu_second\":{},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e},\"fingerprint\":\"{fp:016x}\"}}",
+        "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"cpu_seconds\":{},\"collisions_per_cpu_second\":{},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e},\"sample_us\":{sample_us:.1},\"fingerprint\":\"{fp:016x}\"}}",
         a.alpha, a.density, a.shear, a.queue, sys.box_side() / nx as f64, sys.stale_events() - s0,
         ev as f64 / coll as f64, secs, coll as f64 / secs, secs * 1e9 / coll as f64, json_num(cpu), json_num(coll as f64 / cpu), m.temperature(), t_s,
         sys.max_overlap()
