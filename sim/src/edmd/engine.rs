@@ -542,7 +542,9 @@ impl<Q: EventQueue> System<Q> {
     /// Collision count of a predicted partner (0 for none).
     #[inline]
     fn count_of(&self, partner: u32) -> u32 {
-        if partner != u32::MAX { self.count[partner as usize] } else { 0 }
+        // branch-free: the index clamped into range is read only for no partner
+        let count = self.count[(partner as usize).min(self.count.len() - 1)];
+        select(partner != u32::MAX, count, 0)
     }
 
     /// [`System::scan_stencil`] of two disks in the same cell (a pair that
@@ -716,11 +718,8 @@ impl<Q: EventQueue> System<Q> {
             CellGrid::around(cx, nx).map(|col| beyond * nx + col)
         };
         let (best, partner) = self.scan_cells(&q, new_cells, (pe.coll_t, pe.partner));
-        // (an old partner still valid has partner_count = count[partner]; an
-        // index clamped into range is read only for a partner that is none)
-        (pe.coll_t, pe.partner) = (best, partner);
-        let count = self.count[(partner as usize).min(self.count.len() - 1)];
-        pe.partner_count = select(partner != u32::MAX, count, pe.partner_count);
+        // (an old partner still valid has partner_count = count[partner])
+        (pe.coll_t, pe.partner, pe.partner_count) = (best, partner, self.count_of(partner));
         self.store(i, pe);
         self.queue.set(i, pe.time());
     }
@@ -774,7 +773,7 @@ impl<Q: EventQueue> System<Q> {
         }
         for i in 0..self.body.len() {
             let (coll_t, partner) = self.best[i];
-            let partner_count = if partner != u32::MAX { self.count[partner as usize] } else { 0 };
+            let partner_count = self.count_of(partner);
             let (tx, sx) = self.exit_xi(i);
             let (ty, sy) = self.exit_eta(i);
             self.exit_side[i] = [sx, sy];
