@@ -15,6 +15,7 @@ pub mod edmd;
 pub mod error;
 pub mod observables;
 pub mod params;
+pub mod wide;
 
 pub use error::SimError;
 pub use observables::{Homogeneity, MomentSums, Sample, Trajectory, TrajectoryStats};

@@ -109,3 +109,31 @@ fn time_sampling_hits_the_requested_times() {
     }
     assert!(t.samples.last().unwrap().collisions >= 1500);
 }
+
+/// The AVX-512 build of the event loop (`sim::wide`) follows the portable
+/// build bit for bit: same positions, velocities, time, collision count and
+/// virial, on a sheared inelastic run through several strain remaps. On a
+/// CPU without AVX-512 both systems run the portable build and the test says
+/// so (it then checks nothing about the wide build).
+#[test]
+fn wide_and_portable_builds_agree_bit_for_bit() {
+    let params = sim::SystemParams { n_particles: 400, density: 0.05, alpha: 0.85, shear_rate: 0.05, initial_temperature: 1.0 };
+    let run = |wide: bool| {
+        let mut s: System = System::with_config(&params, 5, Config { wide, ..Config::default() }).unwrap();
+        s.advance_collisions(40_000).unwrap();
+        s.advance_to(s.time() + 3.0).unwrap();
+        let bits: Vec<[u64; 4]> =
+            s.state().iter().map(|&(a, b, c, d)| [a.to_bits(), b.to_bits(), c.to_bits(), d.to_bits()]).collect();
+        (s.wide(), bits, s.time().to_bits(), s.collisions(), s.take_virial().map(f64::to_bits))
+    };
+    let (wide_ran, a, ta, ca, va) = run(true);
+    let (portable_ran, b, tb, cb, vb) = run(false);
+    assert!(!portable_ran);
+    if !wide_ran {
+        eprintln!("this CPU lacks the AVX-512 features of sim::wide: compared the portable build with itself");
+    }
+    // a remap every unit strain: the run spans several
+    assert!(f64::from_bits(ta) * params.shear_rate > 2.0, "strain {}", f64::from_bits(ta) * params.shear_rate);
+    assert_eq!((ta, ca, va), (tb, cb, vb));
+    assert!(a == b, "states differ");
+}

@@ -4,7 +4,9 @@
 //!
 //! `edmd-bench [--alpha 0.9] [--n 2000] [--collisions-per-particle 200]
 //!  [--density 0.02] [--shear-rate 6.32e-3] [--cell-width 5] [--queue calendar|tree]
-//!  [--warmup 50] [--seed 1] [--scan]`
+//!  [--warmup 50] [--seed 1] [--scan] [--portable]`
+//! `--portable` runs the portable build of the event loop even where the
+//! AVX-512 build could run (`build` in the JSON says which ran; see `sim::wide`).
 //! The last line is one JSON object (with `--scan`, one JSON line per N);
 //! `fingerprint` hashes the bits of the final state, so two builds follow the
 //! same trajectory bit for bit iff their fingerprints agree; `sample_us` is
@@ -33,17 +35,18 @@ struct Args {
     warmup: f64,
     seed: u64,
     scan: bool,
+    portable: bool,
 }
 
 fn parse() -> Result<Args, String> {
     let mut a = Args {
         alpha: 0.9, n: 2000, cpp: 200.0, density: 0.02, shear: 6.32e-3, cell: Config::default().cell_width,
-        queue: "calendar".into(), warmup: 50.0, seed: 1, scan: false,
+        queue: "calendar".into(), warmup: 50.0, seed: 1, scan: false, portable: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
-        if k == "--scan" {
-            a.scan = true;
+        if k == "--scan" || k == "--portable" {
+            (a.scan, a.portable) = (a.scan || k == "--scan", a.portable || k == "--portable");
             continue;
         }
         let v = it.next().ok_or(format!("{k} needs a value"))?;
@@ -84,7 +87,7 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<String, sim::S
         n_particles: n, density: a.density, alpha: a.alpha, shear_rate: a.shear, initial_temperature: t_s,
     };
     let mut sys: System<Q> = System::with_config(
-        &params, a.seed, Config { cell_width: a.cell, ..Config::default() },
+        &params, a.seed, Config { cell_width: a.cell, wide: !a.portable, ..Config::default() },
     )?;
     sys.advance_collisions((a.warmup * n as f64 / 2.0) as u64)?;
     let (c0, e0, s0) = (sys.collisions(), sys.events(), sys.stale_events());
@@ -110,8 +113,8 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<String, sim::S
     }
     let sample_us = t_sample.elapsed().as_secs_f64() / reps as f64 * 1e6;
     Ok(format!(
-        "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"cpu_seconds\":{},\"collisions_per_cpu_second\":{},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e},\"sample_us\":{sample_us:.1},\"fingerprint\":\"{fp:016x}\"}}",
-        a.alpha, a.density, a.shear, a.queue, sys.box_side() / nx as f64, sys.stale_events() - s0,
+        "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"build\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"cpu_seconds\":{},\"collisions_per_cpu_second\":{},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e},\"sample_us\":{sample_us:.1},\"fingerprint\":\"{fp:016x}\"}}",
+        a.alpha, a.density, a.shear, a.queue, if sys.wide() { "avx512" } else { "portable" }, sys.box_side() / nx as f64, sys.stale_events() - s0,
         ev as f64 / coll as f64, secs, coll as f64 / secs, secs * 1e9 / coll as f64, json_num(cpu), json_num(coll as f64 / cpu), m.temperature(), t_s,
         sys.max_overlap()
     ))

@@ -21,6 +21,7 @@ use super::collision::{collision_impulse, contact_time, select};
 use super::geometry::{exit_time, exit_time_linear, wrap, Particle, ShearFrame};
 use super::init;
 use super::queue::{CalendarQueue, EventQueue};
+use crate::wide::wide_method;
 use crate::{Homogeneity, MomentSums, SimError, SystemParams};
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
@@ -34,11 +35,14 @@ pub struct Config {
     /// Rebase the clock after this many collisions per particle when no
     /// strain remap happens first.
     pub rebase_collisions_per_particle: f64,
+    /// Run the event loop's AVX-512 build when the CPU has it ([`crate::wide`]:
+    /// the same trajectory bit for bit); false forces the portable build.
+    pub wide: bool,
 }
 
 impl Default for Config {
     fn default() -> Self {
-        Config { cell_width: 5.0, rebase_collisions_per_particle: 20.0 }
+        Config { cell_width: 5.0, rebase_collisions_per_particle: 20.0, wide: true }
     }
 }
 
@@ -129,6 +133,8 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     grid: CellGrid,
     queue: Q,
     config: Config,
+    /// `config.wide` and the CPU has the wide features.
+    wide: bool,
     /// Local clock (time since the last rebuild) and total time at local 0.
     now: f64,
     base: f64,
@@ -208,6 +214,7 @@ impl<Q: EventQueue> System<Q> {
             grid,
             queue: Q::with_capacity(n),
             config,
+            wide: config.wide && crate::wide::available(),
             now: 0.0,
             base: 0.0,
             next_remap: f64::INFINITY,
@@ -272,6 +279,10 @@ impl<Q: EventQueue> System<Q> {
     }
     pub fn max_overlap(&self) -> f64 {
         self.max_overlap
+    }
+    /// True when the event loop runs its AVX-512 build ([`Config::wide`]).
+    pub fn wide(&self) -> bool {
+        self.wide
     }
     pub fn cells(&self) -> (usize, usize) {
         (self.grid.nx, self.grid.ny)
@@ -402,6 +413,7 @@ impl<Q: EventQueue> System<Q> {
     }
 
     /// Processes the next event.
+    #[inline(always)]
     pub fn step(&mut self) -> Result<Event, SimError> {
         let (i, t) = self.queue.min();
         if t > self.next_remap {
@@ -464,6 +476,21 @@ impl<Q: EventQueue> System<Q> {
 
     /// Runs until `k` more collisions have happened.
     pub fn advance_collisions(&mut self, k: u64) -> Result<(), SimError> {
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: the CPU has the features `wide` enables (checked at run time).
+            return unsafe { self.advance_collisions_wide(k) };
+        }
+        self.advance_collisions_here(k)
+    }
+
+    wide_method! {
+        /// [`System::advance_collisions`] compiled for AVX-512 (see [`crate::wide`]).
+        fn advance_collisions_wide => advance_collisions_here(&mut self, k: u64) -> Result<(), SimError>
+    }
+
+    #[inline(always)]
+    fn advance_collisions_here(&mut self, k: u64) -> Result<(), SimError> {
         let target = self.collisions + k;
         while self.collisions < target {
             if self.step()? == Event::Idle {
@@ -475,6 +502,21 @@ impl<Q: EventQueue> System<Q> {
 
     /// Runs until total time `t_end` (no-op if already past it).
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), SimError> {
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: as in `advance_collisions`.
+            return unsafe { self.advance_to_wide(t_end) };
+        }
+        self.advance_to_here(t_end)
+    }
+
+    wide_method! {
+        /// [`System::advance_to`] compiled for AVX-512.
+        fn advance_to_wide => advance_to_here(&mut self, t_end: f64) -> Result<(), SimError>
+    }
+
+    #[inline(always)]
+    fn advance_to_here(&mut self, t_end: f64) -> Result<(), SimError> {
         loop {
             let local = t_end - self.base;
             let (_, t) = self.queue.min();
@@ -489,14 +531,14 @@ impl<Q: EventQueue> System<Q> {
     }
 
     /// The pending events of i.
-    #[inline]
+    #[inline(always)]
     fn sched(&self, i: usize) -> Pending {
         let b = &self.body[i];
         let [partner, partner_count] = self.partner[i];
         Pending { coll_t: b.coll_t, exit: b.exit, partner, partner_count }
     }
 
-    #[inline]
+    #[inline(always)]
     fn store(&mut self, i: usize, pe: Pending) {
         let b = &mut self.body[i];
         (b.coll_t, b.exit) = (pe.coll_t, pe.exit);
@@ -518,7 +560,7 @@ impl<Q: EventQueue> System<Q> {
 
     /// Earliest collision of i (already at `now`) over the 3x3 block:
     /// (time, partner, partner's collision count).
-    #[inline]
+    #[inline(always)]
     fn scan_stencil(&self, i: usize) -> (f64, u32, u32) {
         let pi = self.body[i].p;
         let (best, partner) = self.scan_cells(&pi, self.stencil(i), (f64::INFINITY, u32::MAX));
@@ -526,7 +568,7 @@ impl<Q: EventQueue> System<Q> {
     }
 
     /// The 3x3 block of cells around i's cell.
-    #[inline]
+    #[inline(always)]
     fn stencil(&self, i: usize) -> [usize; 9] {
         let g = &self.grid;
         let (cx, cy) = g.coords_of(i);
@@ -540,7 +582,7 @@ impl<Q: EventQueue> System<Q> {
     }
 
     /// Collision count of a predicted partner (0 for none).
-    #[inline]
+    #[inline(always)]
     fn count_of(&self, partner: u32) -> u32 {
         // branch-free: the index clamped into range is read only for no partner
         let count = self.count[(partner as usize).min(self.count.len() - 1)];
@@ -551,6 +593,7 @@ impl<Q: EventQueue> System<Q> {
     /// has just collided, mostly) in one walk over their common block: each
     /// disk met is streamed once and tested against both, and the lists are
     /// walked once. Same results as two scans, bit for bit.
+    #[inline(always)]
     fn scan_stencil_pair(&self, i: usize, j: usize) -> [(f64, u32, u32); 2] {
         debug_assert_eq!(self.grid.cell_of(i), self.grid.cell_of(j));
         let (pi, pj) = (self.body[i].p, self.body[j].p);
@@ -592,12 +635,14 @@ impl<Q: EventQueue> System<Q> {
 
     /// Full prediction for i (already streamed to `now`): earliest collision
     /// over the 3x3 block and next cell crossing. Returns the event time.
+    #[inline(always)]
     fn predict(&mut self, i: usize) -> f64 {
         let scan = self.scan_stencil(i);
         self.predict_with(i, scan)
     }
 
     /// [`System::predict`] with the collision scan already done.
+    #[inline(always)]
     fn predict_with(&mut self, i: usize, (best, partner, pc): (f64, u32, u32)) -> f64 {
         let (tx, sx) = self.exit_xi(i);
         let (ty, sy) = self.exit_eta(i);
@@ -609,7 +654,7 @@ impl<Q: EventQueue> System<Q> {
 
     /// Next exit of i (at `now`) through the xi walls of its cell: the path
     /// xi(tau) = xi + B tau - a v_y tau^2 is a parabola (see `ShearFrame::stream`).
-    #[inline]
+    #[inline(always)]
     fn exit_xi(&self, i: usize) -> (f64, i8) {
         let q = &self.body[i].p;
         let g = &self.grid;
@@ -621,7 +666,7 @@ impl<Q: EventQueue> System<Q> {
     }
 
     /// Next exit of i (at `now`) through the eta walls: a straight line.
-    #[inline]
+    #[inline(always)]
     fn exit_eta(&self, i: usize) -> (f64, i8) {
         let q = &self.body[i].p;
         let g = &self.grid;
@@ -630,6 +675,7 @@ impl<Q: EventQueue> System<Q> {
         (self.now + ty, sy)
     }
 
+    #[inline(always)]
     fn collide(&mut self, i: usize, j: usize) -> Result<(), SimError> {
         let t = self.now;
         let mut pi = self.frame.stream(&self.body[i].p, t);
@@ -681,6 +727,7 @@ impl<Q: EventQueue> System<Q> {
     /// (+1 or -1) and scans only the newly adjacent column or row, keeping
     /// the collision predicted so far if still valid. Written without
     /// branches on the side: which wall a disk leaves by is a coin toss.
+    #[inline(always)]
     fn cross<const AXIS: usize>(&mut self, i: usize, side: i8) {
         let l = self.frame.l;
         let mut q = self.frame.stream(&self.body[i].p, self.now);

@@ -53,12 +53,12 @@ pub struct CalendarQueue {
 
 impl CalendarQueue {
     /// Sentinel of the list of particles with no finite time.
-    #[inline]
+    #[inline(always)]
     fn never(&self) -> usize {
         self.n + self.mask + 1
     }
 
-    #[inline]
+    #[inline(always)]
     fn unlink(&mut self, i: usize) {
         let Node { key, next, prev, .. } = self.node[i];
         self.node[prev as usize].next = next;
@@ -67,7 +67,7 @@ impl CalendarQueue {
     }
 
     /// Puts i at the front of the list whose sentinel is `s`.
-    #[inline]
+    #[inline(always)]
     fn push_front(&mut self, s: usize, i: usize, time: f64, key: i64) {
         let first = self.node[s].next;
         self.node[i] = Node { time, key, next: first, prev: s as u32 };
@@ -75,7 +75,7 @@ impl CalendarQueue {
         self.node[s].next = i as u32;
     }
 
-    #[inline]
+    #[inline(always)]
     fn link(&mut self, i: usize, t: f64) {
         if !t.is_finite() {
             let s = self.never();
@@ -133,13 +133,15 @@ impl EventQueue for CalendarQueue {
         }
     }
 
-    #[inline]
+    // always inlined: one call per event, and the event loop's AVX-512
+    // build (`crate::wide`) compiles only what is inlined into it
+    #[inline(always)]
     fn set(&mut self, i: usize, t: f64) {
         self.unlink(i);
         self.link(i, t);
     }
 
-    #[inline]
+    #[inline(always)]
     fn min(&mut self) -> (usize, f64) {
         if self.finite == 0 {
             return (0, f64::INFINITY);

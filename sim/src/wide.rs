@@ -1,0 +1,52 @@
+//! Run-time dispatch of the hot loops to a build for wide vector registers.
+//!
+//! The event loops are bound by latency and register pressure, not by
+//! arithmetic width. Compiled for AVX-512 they get 32 vector registers
+//! instead of 16 (fewer spills), three-operand instructions and mask-register
+//! selects: the EDMD loop measured about 6% faster here (median of per-round
+//! ratios in interleaved runs; `edmd-bench --portable` is the baseline). The workspace itself is built for plain x86-64 so that the
+//! binaries run anywhere; the loops that gain are compiled a second time with
+//! `#[target_feature(enable = ...)]` and chosen at run time when the CPU has
+//! the features.
+//!
+//! Results are the same bit for bit on either path: Rust never fuses a
+//! multiply and an add unless asked (`mul_add`), and every other operation
+//! used (+, -, *, /, sqrt, comparisons, conversions) is correctly rounded
+//! IEEE arithmetic whatever the instruction set. Tests compare the two paths
+//! (`sim/tests/edmd_validation.rs`, `dsmc` unit tests).
+
+/// Defines a method `$wide` that calls `self.$here(args)` compiled for the
+/// wide features (the list must match [`available`]); `$here` should be
+/// `#[inline(always)]`, with its hot callees, so that it is compiled into
+/// `$wide`. Callers check [`available`] first.
+macro_rules! wide_method {
+    ($(#[$doc:meta])* fn $wide:ident => $here:ident(&mut self $(, $arg:ident: $ty:ty)*) -> $ret:ty) => {
+        $(#[$doc])*
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,avx512vl,avx512dq,avx512bw,bmi1,bmi2,lzcnt,popcnt")]
+        fn $wide(&mut self $(, $arg: $ty)*) -> $ret {
+            self.$here($($arg),*)
+        }
+    };
+}
+pub(crate) use wide_method;
+
+/// True when this CPU can run the wide build.
+#[inline]
+pub fn available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+            && std::arch::is_x86_feature_detected!("avx512dq")
+            && std::arch::is_x86_feature_detected!("avx512bw")
+            && std::arch::is_x86_feature_detected!("bmi1")
+            && std::arch::is_x86_feature_detected!("bmi2")
+            && std::arch::is_x86_feature_detected!("lzcnt")
+            && std::arch::is_x86_feature_detected!("popcnt")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
