@@ -15,6 +15,10 @@
 //! on coin-toss conditions (cachegrind: 125 -> 78 mispredicts per
 //! collision), lists have sentinels, a disk's state and pending times share
 //! one cache line, and disks are renumbered in cell order at each rebuild.
+//! The loop itself is compiled twice, portable and for AVX-512 (more
+//! registers, fewer spills), and the AVX-512 build runs where the CPU has it
+//! ([`crate::wide`]; same results bit for bit). Its hot callees are
+//! `#[inline(always)]` so that they are compiled into that build.
 
 use super::cells::CellGrid;
 use super::collision::{collision_impulse, contact_time, select};
