@@ -30,8 +30,9 @@ pub const EDMD_VERSION: u32 = 3;
 /// Version of the DSMC engine's numerical behaviour (same rule as
 /// [`EDMD_VERSION`]; the two are kept apart so that a change to one engine
 /// keeps the other's cached runs). v3: per-particle speed bounds in the
-/// majorant (a different random stream).
-pub const DSMC_VERSION: u32 = 3;
+/// majorant (a different random stream). v4: the partner index and the
+/// pair's acceptance uniform share one draw (a different random stream).
+pub const DSMC_VERSION: u32 = 4;
 
 impl Engine {
     /// The engine's version ([`EDMD_VERSION`] or [`DSMC_VERSION`]).

@@ -84,6 +84,16 @@ pub fn lemire_threshold64(n: u64) -> u64 {
     n.wrapping_neg() % n
 }
 
+/// Uniform f64 in [0, 1) from 32 random bits: a multiple of 2^-32, so an
+/// acceptance test `unit_f64_32(bits) < p` holds with probability
+/// `ceil(2^32 p) / 2^32`, within 2^-32 of p (from a u32 through i64: one
+/// conversion instruction, where a u64 `as f64` is a multi-instruction
+/// sequence on plain x86-64).
+#[inline(always)]
+pub fn unit_f64_32(bits: u32) -> f64 {
+    bits as i64 as f64 * (1.0 / (1u64 << 32) as f64)
+}
+
 /// Uniform f64 in [0, 1) from the 53 high bits of a u64.
 #[inline(always)]
 pub fn unit_f64(bits: u64) -> f64 {
@@ -189,6 +199,48 @@ mod tests {
         assert_eq!(lemire_index64(0, 10, lemire_threshold64(10)), None);
         assert_eq!(lemire_index(u32::MAX, 10, lemire_threshold(10)), Some(9));
         assert_eq!(lemire_index(0, 10, lemire_threshold(10)), None);
+    }
+
+    #[test]
+    fn unit_f64_32_is_on_the_2_pow_32_lattice() {
+        assert_eq!(unit_f64_32(0), 0.0);
+        assert_eq!(unit_f64_32(1), 1.0 / 4_294_967_296.0);
+        assert_eq!(unit_f64_32(u32::MAX), 1.0 - 1.0 / 4_294_967_296.0);
+        assert_eq!(unit_f64_32(1 << 31), 0.5);
+    }
+
+    /// j from the high 32 bits (Lemire) and the acceptance uniform from the
+    /// low 32 bits of the same u64: j stays uniform, the acceptance frequency
+    /// is p, and the two are independent (acceptance frequency per j).
+    #[test]
+    fn shared_index_and_acceptance_draw() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(11);
+        let n = 13u32;
+        let t = lemire_threshold(n);
+        let p = 0.3;
+        let (mut counts, mut acc) = (vec![0u64; n as usize], vec![0u64; n as usize]);
+        let draws = 260_000u64;
+        let mut got = 0;
+        while got < draws {
+            let bits = rng.next_u64();
+            if let Some(j) = lemire_index((bits >> 32) as u32, n, t) {
+                counts[j] += 1;
+                acc[j] += (unit_f64_32(bits as u32) < p) as u64;
+                got += 1;
+            }
+        }
+        let e = draws as f64 / n as f64;
+        let chi2: f64 = counts.iter().map(|&c| (c as f64 - e).powi(2) / e).sum();
+        let dof = (n - 1) as f64;
+        assert!((chi2 - dof).abs() < 5.0 * (2.0 * dof).sqrt() + 5.0, "chi2={chi2}");
+        let total: u64 = acc.iter().sum();
+        let sd = (draws as f64 * p * (1.0 - p)).sqrt();
+        assert!((total as f64 - draws as f64 * p).abs() < 5.0 * sd, "accepted {total}");
+        for (&a, &c) in acc.iter().zip(&counts) {
+            let sd = (c as f64 * p * (1.0 - p)).sqrt();
+            assert!((a as f64 - c as f64 * p).abs() < 5.0 * sd, "accepted {a} of {c}");
+        }
     }
 
     #[test]

@@ -28,7 +28,10 @@
 //! uniformly among the others, and the pair is accepted with probability
 //! `|g_ij| / (b_i + b_j)`. Summed over the two orders this proposes pair
 //! {i, j} at rate `2 chi sigma (b_i + b_j) / A`, so the accepted pairs collide
-//! at exactly the Boltzmann rate. R changes only when B exceeds B' or at a
+//! at exactly the Boltzmann rate. (The pair's acceptance uniform has 32 bits,
+//! shared with the draw of j, so its probability is `|g_ij| / (b_i + b_j)`
+//! rounded up to a multiple of 2^-32: a relative rate error below
+//! 2^-32 / 0.001 even for a pair at a thousandth of its bound.) R changes only when B exceeds B' or at a
 //! rebase, so the waiting times do not wait on the arithmetic of the latest
 //! collision; Poisson processes are memoryless, so a fresh waiting time is
 //! drawn after each change and at every stop.
@@ -43,7 +46,7 @@ pub mod kernel;
 use crate::{MomentSums, Homogeneity, RunSpec, Sample, SampleEvery, SimError, Trajectory, TrajectoryStats};
 use kernel::{
     impact_direction, impulse_along, lemire_index, lemire_index64, lemire_threshold, lemire_threshold64, speed2_bound,
-    unit_f64,
+    unit_f64, unit_f64_32,
 };
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{Rng, SeedableRng};
@@ -411,9 +414,13 @@ impl Gas {
                 };
                 // j uniform among the others. A rejected index draw (prob < N / 2^32)
                 // is redrawn: dropping the candidate would thin the rate by that much.
-                let mut j = loop {
-                    if let Some(j) = lemire_index((rng.pair.next_u64() >> 32) as u32, n - 1, thr_j) {
-                        break j;
+                // The same draw's low 32 bits give the pair's acceptance uniform
+                // (independent of j, which uses only the high bits): the
+                // acceptance probability is exact to 2^-32 (see [`unit_f64_32`]).
+                let (mut j, u) = loop {
+                    let bits = rng.pair.next_u64();
+                    if let Some(j) = lemire_index((bits >> 32) as u32, n - 1, thr_j) {
+                        break (j, unit_f64_32(bits as u32));
                     }
                 };
                 if j >= i {
@@ -429,7 +436,6 @@ impl Gas {
                 let (bi, bj) = (self.bound[i] as u64, self.bound[j] as u64);
                 let gmax = (bi + bj) as f64 * unit;
                 let g2max = gmax * gmax;
-                let u = unit_f64(rng.pair.next_u64());
                 if u * u * g2max >= g2 {
                     continue;
                 }
