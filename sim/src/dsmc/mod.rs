@@ -367,6 +367,23 @@ impl Gas {
         tau_stop: f64,
         max_collisions: u64,
     ) -> Result<(u64, u64, bool), SimError> {
+        // Local copies of the generators: their states can live in registers
+        // (through `rng` they are stored back after every draw, since the
+        // exponential sampler may call `log`).
+        let mut local = Streams { clock: rng.clock.clone(), pair: rng.pair.clone() };
+        let out = self.collide_until_with(&mut local, tau_stop, max_collisions);
+        *rng = local;
+        out
+    }
+
+    /// [`Gas::collide_until`] on generators it owns.
+    #[inline(always)]
+    fn collide_until_with(
+        &mut self,
+        rng: &mut Streams,
+        tau_stop: f64,
+        max_collisions: u64,
+    ) -> Result<(u64, u64, bool), SimError> {
         let n = self.w.len() as u32;
         let (thr_i, thr_j) = (lemire_threshold(n), lemire_threshold(n - 1));
         let (shear, q, at_end, unit, to_units) = (self.shear, self.q, self.at_end, self.unit, self.to_units);
