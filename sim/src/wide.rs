@@ -4,7 +4,8 @@
 //! arithmetic width. Compiled for AVX-512 they get 32 vector registers
 //! instead of 16 (fewer spills), three-operand instructions and mask-register
 //! selects: the EDMD loop measured about 6% faster here (median of per-round
-//! ratios in interleaved runs; `edmd-bench --portable` is the baseline). The workspace itself is built for plain x86-64 so that the
+//! ratios in interleaved runs; `edmd-bench --portable` is the baseline), the
+//! DSMC loop 3-6% (`dsmc-bench --portable`). The workspace itself is built for plain x86-64 so that the
 //! binaries run anywhere; the loops that gain are compiled a second time with
 //! `#[target_feature(enable = ...)]` and chosen at run time when the CPU has
 //! the features.
@@ -13,7 +14,8 @@
 //! multiply and an add unless asked (`mul_add`), and every other operation
 //! used (+, -, *, /, sqrt, comparisons, conversions) is correctly rounded
 //! IEEE arithmetic whatever the instruction set. Tests compare the two paths
-//! (`sim/tests/edmd_validation.rs`, `dsmc` unit tests).
+//! bit for bit (`wide_and_portable_builds_agree_bit_for_bit` in
+//! `sim/tests/edmd_robustness.rs` and `sim/tests/dsmc_validation.rs`).
 
 /// Defines a method `$wide` that calls `self.$here(args)` compiled for the
 /// wide features (the list must match [`available`]); `$here` should be

@@ -268,3 +268,24 @@ fn collision_rate_factor_scaling() {
     assert!((r - 1.0).abs() < 4.0 * er + 1e-3);
     assert!((fast.pxy.0 - base.pxy.0).abs() < 4.0 * (fast.pxy.1.powi(2) + base.pxy.1.powi(2)).sqrt() + 1e-3);
 }
+
+/// The AVX-512 build of the hot loop (`sim::wide`) gives the portable
+/// build's trajectory bit for bit (every sample's moments, the times, the
+/// counts), over a sheared run with rebases and rescalings. On a CPU without
+/// AVX-512 both runs are portable and the test says so.
+#[test]
+fn wide_and_portable_builds_agree_bit_for_bit() {
+    let s = spec(500, 0.8, 0.02, 1.0, 40.0, 40.0, SampleEvery::CollisionsPerParticle(2.0));
+    let wide = sim::dsmc::run(&s, 17, &|_| {}).unwrap();
+    let portable = sim::dsmc::run_portable(&s, 17, &|_| {}).unwrap();
+    if !sim::wide::available() {
+        eprintln!("this CPU lacks the AVX-512 features of sim::wide: compared the portable build with itself");
+    }
+    assert_eq!(wide.samples.len(), portable.samples.len());
+    assert!(wide.samples.len() > 10);
+    assert_eq!(format!("{:?}", wide.stats), format!("{:?}", portable.stats));
+    for (a, b) in wide.samples.iter().zip(&portable.samples) {
+        // Debug prints every f64 exactly (shortest round-trip form)
+        assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    }
+}

@@ -1,13 +1,19 @@
 //! Throughput of the DSMC engine on one thread.
 //!
 //! `cargo run --release -p sim --bin dsmc-bench -- [--alpha 0.9] [--n 2000]
-//!  [--collisions-per-particle 200] [--density 0.02] [--shear-rate 6.32e-3] [--seed 1]`
+//!  [--collisions-per-particle 10000] [--density 0.02] [--shear-rate 6.32e-3] [--seed 1] [--portable]`
+//! `--portable` runs the portable build of the hot loop even where the
+//! AVX-512 build could run (`build` in the JSON says which ran; see `sim::wide`).
 //!
 //! Runs a warm-up trajectory (a tenth of the length), then times one
 //! trajectory that starts from a Maxwellian at T(0) = 1, spends half its
 //! collisions relaxing to the steady shear flow and half measuring (one
 //! sample per collision per particle, as a production run would). The last
-//! line of output is one JSON object.
+//! line of output is one JSON object. The default length, 1e7 collisions
+//! (about 1 s), is there to be timed: 200 collisions per particle, the
+//! default of `edmd-bench`, last 20 ms here, which a shared machine's
+//! hiccups swamp (medians over 10 interleaved runs: 9.8e6/s at 200, 1.07e7/s
+//! at 10000, with half the spread).
 
 use sim::{Engine, RunSpec, SampleEvery, SystemParams};
 use std::time::Instant;
@@ -19,12 +25,17 @@ struct Args {
     density: f64,
     shear_rate: f64,
     seed: u64,
+    portable: bool,
 }
 
 fn parse() -> Result<Args, String> {
-    let mut a = Args { alpha: 0.9, n: 2000, cpp: 200.0, density: 0.02, shear_rate: 6.32e-3, seed: 1 };
+    let mut a = Args { alpha: 0.9, n: 2000, cpp: 10_000.0, density: 0.02, shear_rate: 6.32e-3, seed: 1, portable: false };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
+        if flag == "--portable" {
+            a.portable = true;
+            continue;
+        }
         let mut val = || it.next().ok_or_else(|| format!("{flag} needs a value"));
         let num = |s: String| s.parse::<f64>().map_err(|e| format!("{flag}: {e}"));
         match flag.as_str() {
@@ -35,7 +46,7 @@ fn parse() -> Result<Args, String> {
             "--shear-rate" => a.shear_rate = num(val()?)?,
             "--seed" => a.seed = val()?.parse().map_err(|e| format!("--seed: {e}"))?,
             "-h" | "--help" => {
-                println!("dsmc-bench [--alpha A] [--n N] [--collisions-per-particle C] [--density n] [--shear-rate a] [--seed S]");
+                println!("dsmc-bench [--alpha A] [--n N] [--collisions-per-particle C] [--density n] [--shear-rate a] [--seed S] [--portable]");
                 std::process::exit(0);
             }
             other => return Err(format!("unknown argument `{other}`")),
@@ -69,7 +80,10 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let run = |s: &RunSpec, seed| sim::dsmc::run(s, seed, &|_| {});
+    let run = |s: &RunSpec, seed| {
+        if a.portable { sim::dsmc::run_portable(s, seed, &|_| {}) } else { sim::dsmc::run(s, seed, &|_| {}) }
+    };
+    let build = if !a.portable && sim::wide::available() { "avx512" } else { "portable" };
     let warm = spec(&a, 0.1 * a.cpp);
     if let Err(e) = run(&warm, a.seed.wrapping_add(1)) {
         eprintln!("dsmc-bench: warm-up failed: {e}");
@@ -93,7 +107,7 @@ fn main() {
         a.n, a.alpha, st.collisions, st.events, secs, temperature
     );
     println!(
-        "{{\"engine\":\"dsmc\",\"n\":{},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"collisions\":{},\"events\":{},\"seconds\":{:.6},\"collisions_per_second\":{:.1},\"events_per_second\":{:.1},\"rejection_ratio\":{:.6},\"temperature\":{:.8},\"samples\":{}}}",
+        "{{\"engine\":\"dsmc\",\"build\":\"{build}\",\"n\":{},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"collisions\":{},\"events\":{},\"seconds\":{:.6},\"collisions_per_second\":{:.1},\"events_per_second\":{:.1},\"rejection_ratio\":{:.6},\"temperature\":{:.8},\"samples\":{}}}",
         a.n,
         a.alpha,
         a.density,

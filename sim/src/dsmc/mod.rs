@@ -71,6 +71,16 @@ const PROGRESS_EVERY: u64 = 1 << 16;
 
 /// Runs one DSMC trajectory. Same contract as [`crate::edmd::run`].
 pub fn run(spec: &RunSpec, seed: u64, progress: &(dyn Fn(u64) + Sync)) -> Result<Trajectory, SimError> {
+    run_built(spec, seed, progress, crate::wide::available())
+}
+
+/// [`run`] on the portable build of the hot loop even where the AVX-512
+/// build could run (for comparisons: the trajectory is the same bit for bit).
+pub fn run_portable(spec: &RunSpec, seed: u64, progress: &(dyn Fn(u64) + Sync)) -> Result<Trajectory, SimError> {
+    run_built(spec, seed, progress, false)
+}
+
+fn run_built(spec: &RunSpec, seed: u64, progress: &(dyn Fn(u64) + Sync), wide: bool) -> Result<Trajectory, SimError> {
     spec.validate()?;
     if spec.system.n_particles > u32::MAX as usize {
         return Err(SimError::InvalidParameter {
@@ -85,6 +95,7 @@ pub fn run(spec: &RunSpec, seed: u64, progress: &(dyn Fn(u64) + Sync)) -> Result
     // updates of the generator overlap in the hot loop.
     let mut streams = Streams { clock: Xoshiro256PlusPlus::seed_from_u64(rng.next_u64()), pair: rng };
     gas.next_impact = impact_direction(2.0 * unit_f64(streams.pair.next_u64()) - 1.0);
+    gas.wide = wide;
     gas.run(spec, &mut streams, progress)
 }
 
@@ -128,6 +139,8 @@ struct Gas {
     /// A collision produced a bound above BOUND_CAP, or the gas cooled
     /// enough to waste draws: rebase before drawing again.
     needs_rebase: bool,
+    /// Run the AVX-512 build of the hot loop ([`crate::wide`]).
+    wide: bool,
 }
 
 impl Gas {
@@ -168,6 +181,7 @@ impl Gas {
             at_end: if s.shear_rate > 0.0 { s.shear_rate * (REBASE_SHEAR / s.shear_rate) } else { 0.0 },
             rate_per_speed: 2.0 * (n as f64 - 1.0) * spec.collision_rate_factor / area,
             needs_rebase: false,
+            wide: false, // set in `run_built`
             next_impact: (1.0, 0.0), // drawn in `run`
         };
         gas.rebase();
@@ -371,9 +385,22 @@ impl Gas {
         // (through `rng` they are stored back after every draw, since the
         // exponential sampler may call `log`).
         let mut local = Streams { clock: rng.clock.clone(), pair: rng.pair.clone() };
+        #[cfg(target_arch = "x86_64")]
+        let out = if self.wide {
+            // SAFETY: the CPU has the features of the wide build (checked at run time).
+            unsafe { self.collide_until_wide(&mut local, tau_stop, max_collisions) }
+        } else {
+            self.collide_until_with(&mut local, tau_stop, max_collisions)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
         let out = self.collide_until_with(&mut local, tau_stop, max_collisions);
         *rng = local;
         out
+    }
+
+    crate::wide::wide_method! {
+        /// [`Gas::collide_until_with`] compiled for AVX-512 ([`crate::wide`]).
+        fn collide_until_wide => collide_until_with(&mut self, rng: &mut Streams, tau_stop: f64, max_collisions: u64) -> Result<(u64, u64, bool), SimError>
     }
 
     /// [`Gas::collide_until`] on generators it owns.
