@@ -31,10 +31,10 @@
 //! at exactly the Boltzmann rate. (The pair's acceptance uniform has 32 bits,
 //! shared with the draw of j, so its probability is `|g_ij| / (b_i + b_j)`
 //! rounded up to a multiple of 2^-32: a relative rate error below
-//! 2^-32 / 0.001 even for a pair at a thousandth of its bound.) R changes only when B exceeds B' or at a
-//! rebase, so the waiting times do not wait on the arithmetic of the latest
-//! collision; Poisson processes are memoryless, so a fresh waiting time is
-//! drawn after each change and at every stop.
+//! 2^-32 / 0.001 even for a pair at a thousandth of its bound.) R changes
+//! only when B exceeds B' or at a rebase, so the waiting times do not wait on
+//! the arithmetic of the latest collision; Poisson processes are memoryless,
+//! so a fresh waiting time is drawn after each change and at every stop.
 //!
 //! Output: the same [`Trajectory`] as the MD; `virial` and `homogeneity` are
 //! identically zero (no positions, no collisional transfer: the Boltzmann
