@@ -17,13 +17,27 @@
 //! bit for bit (`wide_and_portable_builds_agree_bit_for_bit` in
 //! `sim/tests/edmd_robustness.rs` and `sim/tests/dsmc_validation.rs`).
 
-/// Defines a method `$wide` that calls `self.$here(args)` compiled for the
-/// wide features (the list must match [`available`]); `$here` should be
-/// `#[inline(always)]`, with its hot callees, so that it is compiled into
-/// `$wide`. Callers check [`available`] first.
-macro_rules! wide_method {
-    ($(#[$doc:meta])* fn $wide:ident => $here:ident(&mut self $(, $arg:ident: $ty:ty)*) -> $ret:ty) => {
+/// Defines a method `$name` that runs `self.$here(args)` compiled for the
+/// wide features when `self.$flag` is true (set only where [`available`]),
+/// and the portable build otherwise, plus the wide build itself (`$wide`).
+/// `$here` should be `#[inline(always)]`, with its hot callees, so that it
+/// is compiled into `$wide`.
+macro_rules! wide_dispatch {
+    ($(#[$doc:meta])* $vis:vis fn $name:ident(&mut self $(, $arg:ident: $ty:ty)*) -> $ret:ty
+        = $here:ident, wide build $wide:ident if self.$flag:ident) => {
         $(#[$doc])*
+        $vis fn $name(&mut self $(, $arg: $ty)*) -> $ret {
+            #[cfg(target_arch = "x86_64")]
+            if self.$flag {
+                // SAFETY: the flag is set only when the CPU has the features
+                // `$wide` is compiled for (`crate::wide::available`).
+                return unsafe { self.$wide($($arg),*) };
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            let _ = self.$flag;
+            self.$here($($arg),*)
+        }
+
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512vl,avx512dq,avx512bw,bmi1,bmi2,lzcnt,popcnt")]
         fn $wide(&mut self $(, $arg: $ty)*) -> $ret {
@@ -31,7 +45,7 @@ macro_rules! wide_method {
         }
     };
 }
-pub(crate) use wide_method;
+pub(crate) use wide_dispatch;
 
 /// True when this CPU can run the wide build.
 #[inline]

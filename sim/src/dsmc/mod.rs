@@ -385,22 +385,16 @@ impl Gas {
         // (through `rng` they are stored back after every draw, since the
         // exponential sampler may call `log`).
         let mut local = Streams { clock: rng.clock.clone(), pair: rng.pair.clone() };
-        #[cfg(target_arch = "x86_64")]
-        let out = if self.wide {
-            // SAFETY: the CPU has the features of the wide build (checked at run time).
-            unsafe { self.collide_until_wide(&mut local, tau_stop, max_collisions) }
-        } else {
-            self.collide_until_with(&mut local, tau_stop, max_collisions)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        let out = self.collide_until_with(&mut local, tau_stop, max_collisions);
+        let out = self.collide_until_in_build(&mut local, tau_stop, max_collisions);
         *rng = local;
         out
     }
 
-    crate::wide::wide_method! {
-        /// [`Gas::collide_until_with`] compiled for AVX-512 ([`crate::wide`]).
-        fn collide_until_wide => collide_until_with(&mut self, rng: &mut Streams, tau_stop: f64, max_collisions: u64) -> Result<(u64, u64, bool), SimError>
+    crate::wide::wide_dispatch! {
+        /// [`Gas::collide_until_with`] in the AVX-512 build where it runs ([`crate::wide`]).
+        fn collide_until_in_build(&mut self, rng: &mut Streams, tau_stop: f64, max_collisions: u64)
+            -> Result<(u64, u64, bool), SimError>
+            = collide_until_with, wide build collide_until_wide if self.wide
     }
 
     /// [`Gas::collide_until`] on generators it owns.

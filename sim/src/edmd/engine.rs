@@ -25,7 +25,7 @@ use super::collision::{collision_impulse, contact_time, select};
 use super::geometry::{exit_time, exit_time_linear, wrap, Particle, ShearFrame};
 use super::init;
 use super::queue::{CalendarQueue, EventQueue};
-use crate::wide::wide_method;
+use crate::wide::wide_dispatch;
 use crate::{Homogeneity, MomentSums, SimError, SystemParams};
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
@@ -478,19 +478,10 @@ impl<Q: EventQueue> System<Q> {
         }
     }
 
-    /// Runs until `k` more collisions have happened.
-    pub fn advance_collisions(&mut self, k: u64) -> Result<(), SimError> {
-        #[cfg(target_arch = "x86_64")]
-        if self.wide {
-            // SAFETY: the CPU has the features `wide` enables (checked at run time).
-            return unsafe { self.advance_collisions_wide(k) };
-        }
-        self.advance_collisions_here(k)
-    }
-
-    wide_method! {
-        /// [`System::advance_collisions`] compiled for AVX-512 (see [`crate::wide`]).
-        fn advance_collisions_wide => advance_collisions_here(&mut self, k: u64) -> Result<(), SimError>
+    wide_dispatch! {
+        /// Runs until `k` more collisions have happened.
+        pub fn advance_collisions(&mut self, k: u64) -> Result<(), SimError>
+            = advance_collisions_here, wide build advance_collisions_wide if self.wide
     }
 
     #[inline(always)]
@@ -504,19 +495,10 @@ impl<Q: EventQueue> System<Q> {
         Ok(())
     }
 
-    /// Runs until total time `t_end` (no-op if already past it).
-    pub fn advance_to(&mut self, t_end: f64) -> Result<(), SimError> {
-        #[cfg(target_arch = "x86_64")]
-        if self.wide {
-            // SAFETY: as in `advance_collisions`.
-            return unsafe { self.advance_to_wide(t_end) };
-        }
-        self.advance_to_here(t_end)
-    }
-
-    wide_method! {
-        /// [`System::advance_to`] compiled for AVX-512.
-        fn advance_to_wide => advance_to_here(&mut self, t_end: f64) -> Result<(), SimError>
+    wide_dispatch! {
+        /// Runs until total time `t_end` (no-op if already past it).
+        pub fn advance_to(&mut self, t_end: f64) -> Result<(), SimError>
+            = advance_to_here, wide build advance_to_wide if self.wide
     }
 
     #[inline(always)]
