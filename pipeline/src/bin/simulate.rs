@@ -153,13 +153,15 @@ fn main() -> Result<()> {
     bar.pb.finish_and_clear();
     let secs = bar.start.elapsed().as_secs_f64();
     eprintln!(
-        "simulate: {} trajectories written, {} failed, {:.3e} collisions in {:.1} s ({:.3e} collisions/s, {} threads)",
+        "simulate: {} trajectories written, {} failed, {:.3e} collisions in {:.1} s ({:.3e} collisions/s, {} threads, {} build of the engines' hot loops)",
         out.written,
         out.failures.len(),
         out.collisions as f64,
         secs,
         out.collisions as f64 / secs.max(1e-9),
-        rayon::current_num_threads()
+        rayon::current_num_threads(),
+        // same results either way (sim::wide); it matters for the time only
+        if sim::wide::available() { "AVX-512" } else { "portable" }
     );
     for (j, i, msg) in &out.failures {
         eprintln!("  FAILED {} alpha {} trajectory {}: {}", jobs[*j].run, jobs[*j].alpha, i, msg);
