@@ -18,6 +18,13 @@
 //! difference of the collision counts is the cost per collision with set-up
 //! and warm-up cancelled (use a span of whole strain-remap periods, about
 //! 3.2 collisions per particle at the paper's parameters).
+//!
+//! Large systems: above about 2e4 disks the working set (about 200 bytes per
+//! disk) leaves the L2 cache and, with 4 KiB pages, the TLB's reach. On Linux
+//! with transparent huge pages in `madvise` or `always` mode,
+//! `GLIBC_TUNABLES=glibc.malloc.hugetlb=1 edmd-bench --n 100000` (also for
+//! `simulate`) backs the large arrays with 2 MiB pages: 1.17x at N = 1e5
+//! here (`scripts/bench-ab 10`), no change at N = 2000. Results are the same.
 
 use sim::SystemParams;
 use sim::edmd::queue::{CalendarQueue, EventQueue, TournamentTree};
