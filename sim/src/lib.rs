@@ -13,6 +13,7 @@
 pub mod dsmc;
 pub mod edmd;
 pub mod error;
+pub mod huge_pages;
 pub mod observables;
 pub mod params;
 pub mod wide;

@@ -20,6 +20,10 @@ use sim::Engine;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
+/// Large arrays on transparent huge pages (faster for large systems; see `sim::huge_pages`).
+#[global_allocator]
+static ALLOC: sim::huge_pages::HugePageAlloc = sim::huge_pages::HugePageAlloc;
+
 #[derive(Parser, Debug)]
 #[command(about = "Benchmark of run time against statistical error, EDMD vs DSMC")]
 struct Args {

@@ -19,6 +19,10 @@ use pipeline::simulate::{self, Progress};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
+/// Large arrays on transparent huge pages (faster for large systems; see `sim::huge_pages`).
+#[global_allocator]
+static ALLOC: sim::huge_pages::HugePageAlloc = sim::huge_pages::HugePageAlloc;
+
 #[derive(Parser, Debug)]
 #[command(about = "Simulate the runs the figures need (cached, resumable, shardable)")]
 struct Args {

@@ -18,6 +18,10 @@
 use sim::{Engine, RunSpec, SampleEvery, SystemParams};
 use std::time::Instant;
 
+/// Large arrays on transparent huge pages (faster for large systems; see `sim::huge_pages`).
+#[global_allocator]
+static ALLOC: sim::huge_pages::HugePageAlloc = sim::huge_pages::HugePageAlloc;
+
 struct Args {
     alpha: f64,
     n: usize,

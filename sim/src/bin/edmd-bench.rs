@@ -20,16 +20,20 @@
 //! 3.2 collisions per particle at the paper's parameters).
 //!
 //! Large systems: above about 2e4 disks the working set (about 200 bytes per
-//! disk) leaves the L2 cache and, with 4 KiB pages, the TLB's reach. On Linux
-//! with transparent huge pages in `madvise` or `always` mode,
-//! `GLIBC_TUNABLES=glibc.malloc.hugetlb=1 edmd-bench --n 100000` (also for
-//! `simulate`) backs the large arrays with 2 MiB pages: 1.17x at N = 1e5
-//! here (`scripts/bench-ab 10`), no change at N = 2000. Results are the same.
+//! disk) leaves the L2 cache and, with 4 KiB pages, the TLB's reach. This
+//! binary, like `simulate`, allocates through `sim::huge_pages`, which backs
+//! arrays of 4 MiB and more with 2 MiB transparent huge pages where Linux
+//! allows it (1.2x at N = 1e5 here, nothing changes at N = 2000, results are
+//! the same); `huge_pages_kib` in the JSON is the memory that got them.
 
 use sim::SystemParams;
 use sim::edmd::queue::{CalendarQueue, EventQueue, TournamentTree};
 use sim::edmd::{Config, System};
 use std::time::Instant;
+
+/// Large arrays on transparent huge pages (faster for large systems; see `sim::huge_pages`).
+#[global_allocator]
+static ALLOC: sim::huge_pages::HugePageAlloc = sim::huge_pages::HugePageAlloc;
 
 struct Args {
     alpha: f64,
@@ -120,10 +124,11 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<String, sim::S
     }
     let sample_us = t_sample.elapsed().as_secs_f64() / reps as f64 * 1e6;
     Ok(format!(
-        "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"build\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"cpu_seconds\":{},\"collisions_per_cpu_second\":{},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e},\"sample_us\":{sample_us:.1},\"fingerprint\":\"{fp:016x}\"}}",
+        "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"build\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"cpu_seconds\":{},\"collisions_per_cpu_second\":{},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e},\"sample_us\":{sample_us:.1},\"huge_pages_kib\":{},\"fingerprint\":\"{fp:016x}\"}}",
         a.alpha, a.density, a.shear, a.queue, if sys.wide() { "avx512" } else { "portable" }, sys.box_side() / nx as f64, sys.stale_events() - s0,
         ev as f64 / coll as f64, secs, coll as f64 / secs, secs * 1e9 / coll as f64, json_num(cpu), json_num(coll as f64 / cpu), m.temperature(), t_s,
-        sys.max_overlap()
+        sys.max_overlap(),
+        huge_pages_kib().map_or("null".to_string(), |k| k.to_string())
     ))
 }
 
@@ -136,6 +141,14 @@ fn thread_cpu_seconds() -> Option<f64> {
     let f: Vec<&str> = rest.split_whitespace().collect();
     let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
     Some(ticks / 100.0) // USER_HZ is 100 on Linux
+}
+
+/// Memory of this process on transparent huge pages (`AnonHugePages` of
+/// /proc/self/smaps_rollup, Linux), to see whether `sim::huge_pages` took effect.
+fn huge_pages_kib() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/smaps_rollup").ok()?;
+    let line = s.lines().find(|l| l.starts_with("AnonHugePages:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
 }
 
 fn json_num(x: f64) -> String {

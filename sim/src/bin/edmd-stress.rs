@@ -6,6 +6,10 @@ use sim::edmd::System;
 use sim::{SimError, SystemParams};
 use std::time::Instant;
 
+/// Large arrays on transparent huge pages (faster for large systems; see `sim::huge_pages`).
+#[global_allocator]
+static ALLOC: sim::huge_pages::HugePageAlloc = sim::huge_pages::HugePageAlloc;
+
 fn p(n: usize, density: f64, alpha: f64, a: f64, t0: f64) -> SystemParams {
     SystemParams { n_particles: n, density, alpha, shear_rate: a, initial_temperature: t0 }
 }
