@@ -3,12 +3,13 @@
 //! The event loops are bound by latency and register pressure, not by
 //! arithmetic width. Compiled for AVX-512 they get 32 vector registers
 //! instead of 16 (fewer spills), three-operand instructions and mask-register
-//! selects: the EDMD loop measured about 6% faster here (median of per-round
-//! ratios in interleaved runs; `edmd-bench --portable` is the baseline), the
-//! DSMC loop 3-6% (`dsmc-bench --portable`). The workspace itself is built for plain x86-64 so that the
-//! binaries run anywhere; the loops that gain are compiled a second time with
-//! `#[target_feature(enable = ...)]` and chosen at run time when the CPU has
-//! the features.
+//! selects. Against the portable build, in interleaved `scripts/bench-ab`
+//! rounds, the EDMD loop measured about 9% faster (40 rounds) and the DSMC
+//! loop about 2% (30 rounds); `edmd-bench --portable` and `dsmc-bench
+//! --portable` run the portable build. The workspace itself is built for
+//! plain x86-64 so that the binaries run anywhere; the loops that gain are
+//! compiled a second time with `#[target_feature(enable = ...)]` and chosen
+//! at run time when the CPU has the features.
 //!
 //! Results are the same bit for bit on either path: Rust never fuses a
 //! multiply and an add unless asked (`mul_add`), and every other operation
@@ -47,7 +48,9 @@ macro_rules! wide_dispatch {
 }
 pub(crate) use wide_dispatch;
 
-/// True when this CPU can run the wide build.
+/// True when this CPU can run the wide build. (The same features as the
+/// `target_feature` attribute in `wide_dispatch!`: an attribute cannot take
+/// the list from a constant or a macro.)
 #[inline]
 pub fn available() -> bool {
     #[cfg(target_arch = "x86_64")]
