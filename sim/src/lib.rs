@@ -16,6 +16,7 @@ pub mod error;
 pub mod huge_pages;
 pub mod observables;
 pub mod params;
+pub mod prefetch;
 pub mod wide;
 
 pub use error::SimError;

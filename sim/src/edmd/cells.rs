@@ -81,6 +81,12 @@ impl CellGrid {
         (k.cx as usize, k.cy as usize)
     }
 
+    /// Prefetches particle i's list record (see [`crate::prefetch`]).
+    #[inline(always)]
+    pub fn prefetch(&self, i: usize) {
+        crate::prefetch::prefetch(&self.link, i);
+    }
+
     /// Empties every cell. Particles must all be inserted again before use.
     pub fn clear(&mut self) {
         let n = self.n;

@@ -14,7 +14,9 @@
 //! the code: the pair, exit and crossing kernels select instead of branching
 //! on coin-toss conditions (cachegrind: 125 -> 78 mispredicts per
 //! collision), lists have sentinels, a disk's state and pending times share
-//! one cache line, and disks are renumbered in cell order at each rebuild.
+//! one cache line, disks are renumbered in cell order at each rebuild, and
+//! the records of the disks whose events come next are prefetched from the
+//! queue's hints ([`super::queue::EventQueue::min_hinting`]).
 //! The loop itself is compiled twice, portable and for AVX-512 (more
 //! registers, fewer spills), and the AVX-512 build runs where the CPU has it
 //! ([`crate::wide`]; same results bit for bit). Its hot callees are
@@ -419,7 +421,15 @@ impl<Q: EventQueue> System<Q> {
     /// Processes the next event.
     #[inline(always)]
     pub fn step(&mut self) -> Result<Event, SimError> {
-        let (i, t) = self.queue.min();
+        // The disks of the next events sit at random places in memory; their
+        // first loads then overlap this event instead of stalling the next
+        // ones (1.1x at N = 1e5; no effect when everything is in cache).
+        let (body, partner, grid) = (&self.body, &self.partner, &self.grid);
+        let (i, t) = self.queue.min_hinting(|k| {
+            crate::prefetch::prefetch(body, k);
+            crate::prefetch::prefetch(partner, k);
+            grid.prefetch(k);
+        });
         if t > self.next_remap {
             self.now = self.next_remap;
             self.rebuild(true);

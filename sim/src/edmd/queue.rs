@@ -18,6 +18,14 @@ pub trait EventQueue {
     fn set(&mut self, i: usize, t: f64);
     /// The earliest entry (index, time); time is infinite if nothing is scheduled.
     fn min(&mut self) -> (usize, f64);
+    /// [`EventQueue::min`], calling `hint` with particles whose events are
+    /// due soon after it, so that the caller can prefetch their data. Hints
+    /// change nothing in the queue or in the order of events.
+    #[inline(always)]
+    fn min_hinting(&mut self, hint: impl FnMut(usize)) -> (usize, f64) {
+        let _ = hint;
+        self.min()
+    }
 }
 
 /// Mean number of due events per calendar bucket (bucket width = this / event rate).
@@ -143,6 +151,18 @@ impl EventQueue for CalendarQueue {
 
     #[inline(always)]
     fn min(&mut self) -> (usize, f64) {
+        self.min_hinting(|_| {})
+    }
+
+    /// Hints every entry of the current bucket (the ones met while looking
+    /// for the minimum; the others due in it come next) and the first entry
+    /// of the next bucket, read from its sentinel (the sentinels are visited
+    /// in order, so that read hits the cache). That covers the disk of the
+    /// next event about half the time at the paper's parameters. Walking the
+    /// next bucket's whole list to cover more was measured slower: its nodes
+    /// are themselves cache misses.
+    #[inline(always)]
+    fn min_hinting(&mut self, mut hint: impl FnMut(usize)) -> (usize, f64) {
         if self.finite == 0 {
             return (0, f64::INFINITY);
         }
@@ -154,6 +174,7 @@ impl EventQueue for CalendarQueue {
             let mut k = self.node[s].next as usize;
             while k != s {
                 let nd = &self.node[k];
+                hint(k);
                 // entries of a later year share the bucket; the earliest due one wins
                 let better = (nd.key <= self.cur) & (nd.time < bt);
                 bt = select(better, nd.time, bt);
@@ -161,6 +182,11 @@ impl EventQueue for CalendarQueue {
                 k = nd.next as usize;
             }
             if best != s {
+                let next = self.node[self.n + (((self.cur + 1) as usize) & self.mask)].next as usize;
+                if next < self.n {
+                    crate::prefetch::prefetch(&self.node, next);
+                    hint(next);
+                }
                 return (best, bt);
             }
             self.cur += 1;
@@ -227,16 +253,28 @@ impl EventQueue for TournamentTree {
 mod tests {
     use super::*;
 
-    /// Both queues against a linear scan on a random schedule/pop sequence.
-    fn exercise<Q: EventQueue>() {
+    /// Both queues against a linear scan on a random schedule/pop sequence;
+    /// `min_hinting` against `min` (same answer, hints only of queued
+    /// particles due no earlier). Returns the fraction of pops whose
+    /// particle was hinted at the pop before.
+    fn exercise<Q: EventQueue + Clone>() -> f64 {
         let n = 300;
         let mut rnd = crate::edmd::test_uniform(12345u64);
         let mut times: Vec<f64> = (0..n).map(|_| rnd() * 10.0).collect();
         times[7] = f64::INFINITY;
         let mut q = Q::with_capacity(n);
         q.rebuild(&times, 0.0, 0.0);
-        for step in 0..20_000 {
-            let (i, t) = q.min();
+        let (mut hinted, mut foreseen) = (Vec::new(), 0usize);
+        let steps = 20_000;
+        for step in 0..steps {
+            let mut plain = q.clone();
+            let (i, t) = plain.min();
+            foreseen += hinted.contains(&i) as usize;
+            hinted.clear();
+            assert_eq!(q.min_hinting(|k| hinted.push(k)), (i, t), "step {step}");
+            for &k in &hinted {
+                assert!(k < n && times[k].is_finite() && times[k] >= t, "step {step}: hint {k}");
+            }
             let (ri, rt) = times
                 .iter()
                 .enumerate()
@@ -256,15 +294,18 @@ mod tests {
                 q.set(j, nt);
             }
         }
+        foreseen as f64 / steps as f64
     }
 
     #[test]
     fn calendar_queue_pops_in_order() {
-        exercise::<CalendarQueue>();
+        let foreseen = exercise::<CalendarQueue>();
+        // the hints are worth their cost only if they often name the next event
+        assert!(foreseen > 0.5, "next event hinted at {foreseen:.3} of the pops");
     }
 
     #[test]
     fn tournament_tree_pops_in_order() {
-        exercise::<TournamentTree>();
+        assert_eq!(exercise::<TournamentTree>(), 0.0, "the tree gives no hints");
     }
 }
