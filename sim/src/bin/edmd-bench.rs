@@ -25,6 +25,16 @@
 //! arrays of 4 MiB and more with 2 MiB transparent huge pages where Linux
 //! allows it (1.2x at N = 1e5 here, nothing changes at N = 2000, results are
 //! the same); `huge_pages_kib` in the JSON is the memory that got them.
+//! The event loop also prefetches the records of the disks whose events come
+//! next (`EventQueue::min_hinting`: 1.1x at N = 1e5). Even so the cost per
+//! collision grows about 2.1x from N = 2000 to 1e5 while the instructions
+//! per collision stay flat: events are taken in time order, so each belongs
+//! to a disk at a random place in memory. A replay that prefetched the data
+//! of the exact future events (the event disk's records and the queue lines)
+//! gained at most about 1.2x, so more prefetching cannot close that gap.
+//! `--scan` runs are single shots; for the growth, interleave runs at two
+//! sizes with `scripts/bench-ab` (a wrapper per size), whose ratio of
+//! throughputs is the ratio of costs with the host's drift cancelled.
 
 use sim::SystemParams;
 use sim::edmd::queue::{CalendarQueue, EventQueue, TournamentTree};
