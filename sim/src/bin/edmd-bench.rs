@@ -4,7 +4,7 @@
 //!
 //! `edmd-bench [--alpha 0.9] [--n 2000] [--collisions-per-particle 200]
 //!  [--density 0.02] [--shear-rate 6.32e-3] [--cell-width 5] [--queue calendar|tree]
-//!  [--warmup 50] [--seed 1] [--scan] [--portable]`
+//!  [--warmup 50] [--seed 1] [--scan [--rounds 1]] [--portable]`
 //! `--portable` runs the portable build of the event loop even where the
 //! AVX-512 build could run (`build` in the JSON says which ran; see `sim::wide`).
 //! The last line is one JSON object (with `--scan`, one JSON line per N);
@@ -32,9 +32,12 @@
 //! to a disk at a random place in memory. A replay that prefetched the data
 //! of the exact future events (the event disk's records and the queue lines)
 //! gained at most about 1.2x, so more prefetching cannot close that gap.
-//! `--scan` runs are single shots; for the growth, interleave runs at two
-//! sizes with `scripts/bench-ab` (a wrapper per size), whose ratio of
-//! throughputs is the ratio of costs with the host's drift cancelled.
+//! `--scan` measures N = 500 ... 1e5 in turn, `--rounds R` times over, and
+//! ends with one JSON summary: per N the median over rounds of the cost per
+//! collision and of its growth from N = 500 within a round (sizes measured
+//! seconds apart, so the host's slow drift cancels), next to the growth of
+//! log N. `scripts/bench-ab` with a wrapper per size does the same for two
+//! sizes.
 
 use sim::SystemParams;
 use sim::edmd::queue::{CalendarQueue, EventQueue, TournamentTree};
@@ -56,13 +59,14 @@ struct Args {
     warmup: f64,
     seed: u64,
     scan: bool,
+    rounds: usize,
     portable: bool,
 }
 
 fn parse() -> Result<Args, String> {
     let mut a = Args {
         alpha: 0.9, n: 2000, cpp: 200.0, density: 0.02, shear: 6.32e-3, cell: Config::default().cell_width,
-        queue: "calendar".into(), warmup: 50.0, seed: 1, scan: false, portable: false,
+        queue: "calendar".into(), warmup: 50.0, seed: 1, scan: false, rounds: 1, portable: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
@@ -82,6 +86,12 @@ fn parse() -> Result<Args, String> {
             "--queue" => a.queue = v.clone(),
             "--warmup" => a.warmup = f()?,
             "--seed" => a.seed = v.parse().map_err(|e| format!("{k} {v}: {e}"))?,
+            "--rounds" => {
+                a.rounds = v.parse().map_err(|e| format!("{k} {v}: {e}"))?;
+                if a.rounds == 0 {
+                    return Err(format!("{k} {v}: must be at least 1"));
+                }
+            }
             _ => return Err(format!("unknown argument {k}")),
         }
     }
@@ -102,7 +112,8 @@ fn steady_temperature_estimate(alpha: f64, n: f64, a: f64) -> f64 {
     0.5 * v * v
 }
 
-fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<String, sim::SimError> {
+/// One timed run: its JSON line and its cost in ns per collision.
+fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<(String, f64), sim::SimError> {
     let t_s = if a.shear > 0.0 { steady_temperature_estimate(a.alpha, a.density, a.shear) } else { 1.0 };
     let params = SystemParams {
         n_particles: n, density: a.density, alpha: a.alpha, shear_rate: a.shear, initial_temperature: t_s,
@@ -133,13 +144,36 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<String, sim::S
         std::hint::black_box(sys.observables());
     }
     let sample_us = t_sample.elapsed().as_secs_f64() / reps as f64 * 1e6;
-    Ok(format!(
+    let line = format!(
         "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"build\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"cpu_seconds\":{},\"collisions_per_cpu_second\":{},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e},\"sample_us\":{sample_us:.1},\"huge_pages_kib\":{},\"fingerprint\":\"{fp:016x}\"}}",
         a.alpha, a.density, a.shear, a.queue, if sys.wide() { "avx512" } else { "portable" }, sys.box_side() / nx as f64, sys.stale_events() - s0,
         ev as f64 / coll as f64, secs, coll as f64 / secs, secs * 1e9 / coll as f64, json_num(cpu), json_num(coll as f64 / cpu), m.temperature(), t_s,
         sys.max_overlap(),
         huge_pages_kib().map_or("null".to_string(), |k| k.to_string())
-    ))
+    );
+    Ok((line, secs * 1e9 / coll as f64))
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let m = v.len() / 2;
+    if v.len() % 2 == 1 { v[m] } else { 0.5 * (v[m - 1] + v[m]) }
+}
+
+/// The `--scan` summary: per size, the median cost and the median growth
+/// from the first size within a round, against the growth of log N.
+fn scan_summary(sizes: &[usize], ns: &[Vec<f64>]) -> String {
+    let list = |f: &dyn Fn(usize) -> f64| {
+        (0..sizes.len()).map(|k| format!("{:.3}", f(k))).collect::<Vec<_>>().join(",")
+    };
+    let median_ns = list(&|k| median(ns.iter().map(|r| r[k]).collect()));
+    let growth = list(&|k| median(ns.iter().map(|r| r[k] / r[0]).collect()));
+    let log_growth = list(&|k| (sizes[k] as f64).ln() / (sizes[0] as f64).ln());
+    let sizes = sizes.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(",");
+    format!(
+        "{{\"scan_rounds\":{},\"n\":[{sizes}],\"median_ns_per_collision\":[{median_ns}],\"median_growth_from_first\":[{growth}],\"log_n_growth_from_first\":[{log_growth}]}}",
+        ns.len()
+    )
 }
 
 /// CPU time of this thread (user + system) from /proc, 10 ms resolution:
@@ -193,19 +227,31 @@ fn main() {
         }
     };
     let sizes: Vec<usize> = if a.scan { vec![500, 1000, 2000, 5000, 10_000, 20_000, 50_000, 100_000] } else { vec![a.n] };
-    for n in sizes {
-        // shorter runs for the scan: cost per collision, not statistics
-        let cpp = if a.scan { a.cpp.min(20.0) } else { a.cpp };
-        let r = match a.queue.as_str() {
-            "tree" => measure::<TournamentTree>(&a, n, cpp),
-            _ => measure::<CalendarQueue>(&a, n, cpp),
-        };
-        match r {
-            Ok(line) => println!("{line}"),
-            Err(e) => {
-                eprintln!("edmd-bench: {e}");
-                std::process::exit(1);
+    let rounds = if a.scan { a.rounds } else { 1 };
+    let mut ns = Vec::with_capacity(rounds);
+    for _ in 0..rounds {
+        let mut round = Vec::with_capacity(sizes.len());
+        for &n in &sizes {
+            // shorter runs for the scan: cost per collision, not statistics
+            let cpp = if a.scan { a.cpp.min(20.0) } else { a.cpp };
+            let r = match a.queue.as_str() {
+                "tree" => measure::<TournamentTree>(&a, n, cpp),
+                _ => measure::<CalendarQueue>(&a, n, cpp),
+            };
+            match r {
+                Ok((line, cost)) => {
+                    println!("{line}");
+                    round.push(cost);
+                }
+                Err(e) => {
+                    eprintln!("edmd-bench: {e}");
+                    std::process::exit(1);
+                }
             }
         }
+        ns.push(round);
+    }
+    if a.scan {
+        println!("{}", scan_summary(&sizes, &ns));
     }
 }
