@@ -255,3 +255,24 @@ fn main() {
         println!("{}", scan_summary(&sizes, &ns));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{median, scan_summary};
+
+    #[test]
+    fn medians_of_odd_and_even_counts() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(vec![4.0, 1.0, 3.0, 2.0]), 2.5);
+    }
+
+    /// Growth is taken within each round, then the median over rounds: a
+    /// round twice as slow throughout gives the same growth.
+    #[test]
+    fn scan_growth_is_within_rounds() {
+        let s = scan_summary(&[100, 10_000], &[vec![1.0, 2.0], vec![2.0, 4.0], vec![1.0, 3.0]]);
+        assert!(s.contains("\"median_ns_per_collision\":[1.000,3.000]"), "{s}");
+        assert!(s.contains("\"median_growth_from_first\":[1.000,2.000]"), "{s}");
+        assert!(s.contains("\"log_n_growth_from_first\":[1.000,2.000]"), "{s}");
+    }
+}
