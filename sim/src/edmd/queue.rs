@@ -47,8 +47,10 @@ struct Node {
 /// node (nodes `n..n + buckets`), and the particles with no finite time sit
 /// on one more such list, so linking and unlinking never test for an end of
 /// list: such tests are coin tosses for the branch predictor when buckets
-/// hold one or two entries. (Array buckets with lazy deletion were measured
-/// too: more instructions and more cache misses.)
+/// hold one or two entries. (Array buckets were measured too: with lazy
+/// deletion, more instructions and more cache misses; with one cache line
+/// per bucket, swap-remove and a spill list, the same trajectory bit for bit
+/// but 0.8x at N = 2000 and slower still at 1e5.)
 #[derive(Debug, Clone)]
 pub struct CalendarQueue {
     node: Vec<Node>,
