@@ -62,6 +62,13 @@ impl Default for Config {
 pub const RAPID_COUNT: u32 = 20;
 pub const RAPID_DT: f64 = 1e-6;
 
+/// From this N on, a crossing prefetches the queue slot it will be
+/// rescheduled into: the queue's sentinels (72 bytes per disk) have then
+/// left the second-level cache, and the prefetch gained 1.03-1.10x at
+/// N = 1e5 (`scripts/bench-ab`, 20-30 rounds); at N = 2000 it measured 0.97x
+/// (60 rounds: it costs instructions and saves nothing there).
+pub const PREFETCH_SLOT_MIN_N: usize = 10_000;
+
 /// What particle i has scheduled. The exit times through the walls of its
 /// cell are kept per axis: a crossing along one axis leaves the exit along
 /// the other unchanged (same path, same walls), so only one is recomputed.
@@ -150,6 +157,8 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     stale: u64,
     max_overlap: f64,
     virial: [f64; 3],
+    /// Prefetch a crossing disk's new queue slot (N >= [`PREFETCH_SLOT_MIN_N`]).
+    prefetch_queue_slot: bool,
     /// Side of each pending exit: +1 upper wall, -1 lower wall.
     exit_side: Vec<[i8; 2]>,
     burst: Vec<Burst>,
@@ -229,6 +238,7 @@ impl<Q: EventQueue> System<Q> {
             stale: 0,
             max_overlap: 0.0,
             virial: [0.0; 3],
+            prefetch_queue_slot: n >= PREFETCH_SLOT_MIN_N,
             exit_side: vec![[1; 2]; n],
             burst: vec![Burst { last: f64::NEG_INFINITY, start: 0.0, count: 0 }; n],
             collisions_at_rebuild: 0,
@@ -749,6 +759,11 @@ impl<Q: EventQueue> System<Q> {
         self.grid.insert_at(i, cx, cy);
         let mut pe = self.sched(i);
         (pe.exit[AXIS], self.exit_side[i][AXIS]) = if AXIS == 0 { self.exit_xi(i) } else { self.exit_eta(i) };
+        if self.prefetch_queue_slot {
+            // the scans below rarely bring the event forward: i's new slot
+            // in the queue is most likely the one for the time known now
+            self.queue.prefetch_for(pe.time());
+        }
         if pe.coll_t.is_finite() && self.count[pe.partner as usize] != pe.partner_count {
             (pe.coll_t, pe.partner, pe.partner_count) = self.scan_stencil(i);
             self.store(i, pe);

@@ -26,6 +26,12 @@ pub trait EventQueue {
         let _ = hint;
         self.min()
     }
+    /// Prefetches what [`EventQueue::set`] to time `t` would touch first
+    /// (a hint only).
+    #[inline(always)]
+    fn prefetch_for(&self, t: f64) {
+        let _ = t;
+    }
 }
 
 /// Mean number of due events per calendar bucket (bucket width = this / event rate).
@@ -154,6 +160,13 @@ impl EventQueue for CalendarQueue {
     #[inline(always)]
     fn min(&mut self) -> (usize, f64) {
         self.min_hinting(|_| {})
+    }
+
+    /// The sentinel of the bucket for `t` (the list that `set` links into).
+    #[inline(always)]
+    fn prefetch_for(&self, t: f64) {
+        let k = ((t * self.inv_width) as i64).max(self.cur);
+        crate::prefetch::prefetch(&self.node, self.n + ((k as usize) & self.mask));
     }
 
     /// Hints every entry of the current bucket (the ones met while looking
