@@ -1029,6 +1029,24 @@ mod tests {
         }
     }
 
+    /// The queue-slot prefetch (on from PREFETCH_SLOT_MIN_N) is a hint only:
+    /// forced on for a small system, the trajectory is the same bit for bit.
+    #[test]
+    fn queue_slot_prefetch_changes_nothing() {
+        let params = SystemParams { n_particles: 400, density: 0.02, alpha: 0.9, shear_rate: 0.01, initial_temperature: 0.1 };
+        let mut plain: System = System::new(&params, 5).unwrap();
+        let mut hinted: System = System::new(&params, 5).unwrap();
+        assert!(!plain.prefetch_queue_slot);
+        hinted.prefetch_queue_slot = true;
+        for _ in 0..5 {
+            plain.advance_collisions(2000).unwrap();
+            hinted.advance_collisions(2000).unwrap();
+            assert_eq!(plain.time().to_bits(), hinted.time().to_bits());
+            let bits = |s: &System| s.state().iter().flat_map(|q| [q.0, q.1, q.2, q.3]).map(f64::to_bits).collect::<Vec<_>>();
+            assert_eq!(bits(&plain), bits(&hinted));
+        }
+    }
+
     #[test]
     fn taylor_terms_cover_the_cell_phase() {
         for x in [0.01, 0.1, 0.5, 1.0, std::f64::consts::FRAC_PI_2] {
