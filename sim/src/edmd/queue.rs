@@ -98,11 +98,17 @@ impl CalendarQueue {
             self.push_front(s, i, t, i64::MAX);
             return;
         }
-        // times are >= 0 on the rebased clock, so truncation is the floor
-        let k = ((t * self.inv_width) as i64).max(self.cur);
-        let s = self.n + ((k as usize) & self.mask);
+        let (s, k) = self.bucket_of(t);
         self.push_front(s, i, t, k);
         self.finite += 1;
+    }
+
+    /// The sentinel and the key of the bucket for finite time `t`.
+    #[inline(always)]
+    fn bucket_of(&self, t: f64) -> (usize, i64) {
+        // times are >= 0 on the rebased clock, so truncation is the floor
+        let k = ((t * self.inv_width) as i64).max(self.cur);
+        (self.n + ((k as usize) & self.mask), k)
     }
 
     /// Empties every list and resets the sentinels.
@@ -165,8 +171,7 @@ impl EventQueue for CalendarQueue {
     /// The sentinel of the bucket for `t` (the list that `set` links into).
     #[inline(always)]
     fn prefetch_for(&self, t: f64) {
-        let k = ((t * self.inv_width) as i64).max(self.cur);
-        crate::prefetch::prefetch(&self.node, self.n + ((k as usize) & self.mask));
+        crate::prefetch::prefetch(&self.node, self.bucket_of(t).0);
     }
 
     /// Hints every entry of the current bucket (the ones met while looking
