@@ -431,15 +431,28 @@ impl<Q: EventQueue> System<Q> {
     /// Processes the next event.
     #[inline(always)]
     pub fn step(&mut self) -> Result<Event, SimError> {
-        // The disks of the next events sit at random places in memory; their
-        // first loads then overlap this event instead of stalling the next
-        // ones (1.1x at N = 1e5; no effect when everything is in cache).
+        let (i, t) = self.next_event();
+        self.process(i, t)
+    }
+
+    /// The earliest queued event (disk, time), with the data of the disks
+    /// due after it prefetched: they sit at random places in memory, and
+    /// their first loads then overlap this event instead of stalling the next
+    /// ones (1.1x at N = 1e5; no effect when everything is in cache).
+    #[inline(always)]
+    fn next_event(&mut self) -> (usize, f64) {
         let (body, partner, grid) = (&self.body, &self.partner, &self.grid);
-        let (i, t) = self.queue.min_hinting(|k| {
+        self.queue.min_hinting(|k| {
             crate::prefetch::prefetch(body, k);
             crate::prefetch::prefetch(partner, k);
             grid.prefetch(k);
-        });
+        })
+    }
+
+    /// Processes the queue's earliest event (i, t) from [`System::next_event`]
+    /// (or the strain remap, if that comes first).
+    #[inline(always)]
+    fn process(&mut self, i: usize, t: f64) -> Result<Event, SimError> {
         if t > self.next_remap {
             self.now = self.next_remap;
             self.rebuild(true);
@@ -525,14 +538,15 @@ impl<Q: EventQueue> System<Q> {
     fn advance_to_here(&mut self, t_end: f64) -> Result<(), SimError> {
         loop {
             let local = t_end - self.base;
-            let (_, t) = self.queue.min();
+            // one queue walk per event: the peek is the event processed
+            let (i, t) = self.next_event();
             if t.min(self.next_remap) > local {
                 if local > self.now {
                     self.now = local;
                 }
                 return Ok(());
             }
-            self.step()?;
+            self.process(i, t)?;
         }
     }
 
