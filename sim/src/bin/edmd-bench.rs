@@ -134,6 +134,7 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<(String, f64),
     };
     let coll = sys.collisions() - c0;
     let ev = sys.events() - e0;
+    let ns_per_collision = secs * 1e9 / coll as f64;
     let m = sys.moments();
     let (nx, ny) = sys.cells();
     let fp = fingerprint(&sys);
@@ -147,11 +148,11 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<(String, f64),
     let line = format!(
         "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"build\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"cpu_seconds\":{},\"collisions_per_cpu_second\":{},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e},\"sample_us\":{sample_us:.1},\"huge_pages_kib\":{},\"fingerprint\":\"{fp:016x}\"}}",
         a.alpha, a.density, a.shear, a.queue, if sys.wide() { "avx512" } else { "portable" }, sys.box_side() / nx as f64, sys.stale_events() - s0,
-        ev as f64 / coll as f64, secs, coll as f64 / secs, secs * 1e9 / coll as f64, json_num(cpu), json_num(coll as f64 / cpu), m.temperature(), t_s,
+        ev as f64 / coll as f64, secs, coll as f64 / secs, ns_per_collision, json_num(cpu), json_num(coll as f64 / cpu), m.temperature(), t_s,
         sys.max_overlap(),
         huge_pages_kib().map_or("null".to_string(), |k| k.to_string())
     );
-    Ok((line, secs * 1e9 / coll as f64))
+    Ok((line, ns_per_collision))
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
