@@ -4,7 +4,10 @@
 //!
 //! `edmd-bench [--alpha 0.9] [--n 2000] [--collisions-per-particle 200]
 //!  [--density 0.02] [--shear-rate 6.32e-3] [--cell-width 5] [--queue calendar|tree]
-//!  [--warmup 50] [--seed 1] [--scan [--rounds 1]] [--portable]`
+//!  [--warmup 50] [--seed 1] [--rebase 20] [--scan [--rounds 1]] [--portable]`
+//! `edmd-bench --latency`
+//! `--rebase C` rebuilds (rebase, rebin, renumber, re-predict) at least every
+//! C collisions per particle (`Config::rebase_collisions_per_particle`).
 //! `--portable` runs the portable build of the event loop even where the
 //! AVX-512 build could run (`build` in the JSON says which ran; see `sim::wide`).
 //! The last line is one JSON object (with `--scan`, one JSON line per N);
@@ -61,17 +64,26 @@ struct Args {
     scan: bool,
     rounds: usize,
     portable: bool,
+    rebase: f64,
+    latency: bool,
 }
 
 fn parse() -> Result<Args, String> {
     let mut a = Args {
         alpha: 0.9, n: 2000, cpp: 200.0, density: 0.02, shear: 6.32e-3, cell: Config::default().cell_width,
         queue: "calendar".into(), warmup: 50.0, seed: 1, scan: false, rounds: 1, portable: false,
+        rebase: Config::default().rebase_collisions_per_particle, latency: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
-        if k == "--scan" || k == "--portable" {
-            (a.scan, a.portable) = (a.scan || k == "--scan", a.portable || k == "--portable");
+        let flag = match k.as_str() {
+            "--scan" => Some(&mut a.scan),
+            "--portable" => Some(&mut a.portable),
+            "--latency" => Some(&mut a.latency),
+            _ => None,
+        };
+        if let Some(f) = flag {
+            *f = true;
             continue;
         }
         let v = it.next().ok_or(format!("{k} needs a value"))?;
@@ -84,6 +96,7 @@ fn parse() -> Result<Args, String> {
             "--shear-rate" => a.shear = f()?,
             "--cell-width" => a.cell = f()?,
             "--queue" => a.queue = v.clone(),
+            "--rebase" => a.rebase = f()?,
             "--warmup" => a.warmup = f()?,
             "--seed" => a.seed = v.parse().map_err(|e| format!("{k} {v}: {e}"))?,
             "--rounds" => {
@@ -119,7 +132,7 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<(String, f64),
         n_particles: n, density: a.density, alpha: a.alpha, shear_rate: a.shear, initial_temperature: t_s,
     };
     let mut sys: System<Q> = System::with_config(
-        &params, a.seed, Config { cell_width: a.cell, wide: !a.portable, ..Config::default() },
+        &params, a.seed, Config { cell_width: a.cell, wide: !a.portable, rebase_collisions_per_particle: a.rebase },
     )?;
     sys.advance_collisions((a.warmup * n as f64 / 2.0) as u64)?;
     let (c0, e0, s0) = (sys.collisions(), sys.events(), sys.stale_events());
@@ -146,10 +159,11 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<(String, f64),
     }
     let sample_us = t_sample.elapsed().as_secs_f64() / reps as f64 * 1e6;
     let line = format!(
-        "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"build\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"cpu_seconds\":{},\"collisions_per_cpu_second\":{},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e},\"sample_us\":{sample_us:.1},\"huge_pages_kib\":{},\"fingerprint\":\"{fp:016x}\"}}",
+        "{{\"n\":{n},\"alpha\":{},\"density\":{},\"shear_rate\":{},\"queue\":\"{}\",\"build\":\"{}\",\"cell_width\":{:.4},\"cells\":[{nx},{ny}],\"collisions\":{coll},\"events\":{ev},\"stale_events\":{},\"events_per_collision\":{:.3},\"seconds\":{:.4},\"collisions_per_second\":{:.1},\"ns_per_collision\":{:.1},\"cpu_seconds\":{},\"collisions_per_cpu_second\":{},\"temperature\":{:.6},\"start_temperature\":{:.6},\"max_overlap\":{:e},\"event_loop_mib\":{:.2},\"sample_us\":{sample_us:.1},\"huge_pages_kib\":{},\"fingerprint\":\"{fp:016x}\"}}",
         a.alpha, a.density, a.shear, a.queue, if sys.wide() { "avx512" } else { "portable" }, sys.box_side() / nx as f64, sys.stale_events() - s0,
         ev as f64 / coll as f64, secs, coll as f64 / secs, ns_per_collision, json_num(cpu), json_num(coll as f64 / cpu), m.temperature(), t_s,
         sys.max_overlap(),
+        sys.event_loop_bytes() as f64 / (1 << 20) as f64,
         huge_pages_kib().map_or("null".to_string(), |k| k.to_string())
     );
     Ok((line, ns_per_collision))
@@ -175,6 +189,36 @@ fn scan_summary(sizes: &[usize], ns: &[Vec<f64>]) -> String {
         "{{\"scan_rounds\":{},\"n\":[{sizes}],\"median_ns_per_collision\":[{median_ns}],\"median_growth_from_first\":[{growth}],\"log_n_growth_from_first\":[{log_growth}]}}",
         ns.len()
     )
+}
+
+/// Time of one load that depends on the previous one, each at a random
+/// cache line of an array of `bytes` (a pointer chase around one random cycle,
+/// Sattolo's shuffle): the latency an event pays for each scattered record
+/// it needs, as the working set outgrows each cache level. Arrays of 4 MiB
+/// and more sit on huge pages, as the engine's do (`sim::huge_pages`).
+fn dependent_load_ns(bytes: usize, seed: u64) -> f64 {
+    use rand::{RngExt, SeedableRng};
+    let lines = (bytes / 64).max(2);
+    let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut cycle: Vec<u32> = (0..lines as u32).collect();
+    for i in (1..lines).rev() {
+        cycle.swap(i, rng.random_range(0..i));
+    }
+    let mut next = vec![[0u64; 8]; lines];
+    for (line, &to) in next.iter_mut().zip(&cycle) {
+        line[0] = to as u64;
+    }
+    let mut k = 0usize;
+    for _ in 0..lines {
+        k = next[k][0] as usize;
+    }
+    let steps = 4_000_000;
+    let start = Instant::now();
+    for _ in 0..steps {
+        k = next[k][0] as usize;
+    }
+    std::hint::black_box(k);
+    start.elapsed().as_secs_f64() * 1e9 / steps as f64
 }
 
 /// CPU time of this thread (user + system) from /proc, 10 ms resolution:
@@ -227,6 +271,13 @@ fn main() {
             std::process::exit(2);
         }
     };
+    if a.latency {
+        // 256 KiB to 128 MiB in steps of 2 and 1.5
+        for kib in (8..=16).flat_map(|p| [1usize << p, 3 << (p - 1)]).chain([1 << 17]) {
+            println!("{{\"latency_kib\":{kib},\"ns_per_load\":{:.1}}}", dependent_load_ns(kib << 10, a.seed));
+        }
+        return;
+    }
     let sizes: Vec<usize> = if a.scan { vec![500, 1000, 2000, 5000, 10_000, 20_000, 50_000, 100_000] } else { vec![a.n] };
     let rounds = if a.scan { a.rounds } else { 1 };
     let mut ns = Vec::with_capacity(rounds);

@@ -87,6 +87,11 @@ impl CellGrid {
         crate::prefetch::prefetch(&self.link, i);
     }
 
+    /// Bytes of the list records (particles' and sentinels').
+    pub fn bytes(&self) -> usize {
+        std::mem::size_of_val(self.link.as_slice())
+    }
+
     /// Empties every cell. Particles must all be inserted again before use.
     pub fn clear(&mut self) {
         let n = self.n;

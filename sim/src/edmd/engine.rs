@@ -63,7 +63,7 @@ pub const RAPID_COUNT: u32 = 20;
 pub const RAPID_DT: f64 = 1e-6;
 
 /// From this N on, a crossing prefetches the queue slot it will be
-/// rescheduled into: the queue's sentinels (72 bytes per disk) have then
+/// rescheduled into: the queue's sentinels (16 bytes, 2-4 per disk) have then
 /// left the second-level cache, and the prefetch gained 1.03-1.10x at
 /// N = 1e5 (`scripts/bench-ab`, 20-30 rounds); at N = 2000 it measured 0.97x
 /// (60 rounds: it costs instructions and saves nothing there).
@@ -302,6 +302,19 @@ impl<Q: EventQueue> System<Q> {
     }
     pub fn cells(&self) -> (usize, usize) {
         (self.grid.nx, self.grid.ny)
+    }
+
+    /// Bytes of the arrays the event loop touches: per-disk records, cell
+    /// lists and queue (not the scratch used only at rebuilds). Above the
+    /// size that the last-level cache serves quickly, each of an event's
+    /// scattered loads waits for memory (see `edmd-bench --latency`).
+    pub fn event_loop_bytes(&self) -> usize {
+        fn bytes<T>(v: &[T]) -> usize {
+            std::mem::size_of_val(v)
+        }
+        bytes(&self.body) + bytes(&self.partner) + bytes(&self.count) + bytes(&self.exit_side) + bytes(&self.burst)
+            + self.grid.bytes()
+            + self.queue.bytes()
     }
 
     /// Collisional transfer sum r_ij (x) Delta p_i ([xx, xy, yy]) since the last call.

@@ -31,18 +31,19 @@ pub trait EventQueue {
     #[inline(always)]
     fn prefetch_for(&self, t: f64) {
         let _ = t;
-    }
+    }    /// Bytes of the arrays the event loop touches (for the cost analysis of
+    /// `edmd-bench`).
+    fn bytes(&self) -> usize;
 }
 
 /// Mean number of due events per calendar bucket (bucket width = this / event rate).
 pub const BUCKET_EVENTS: f64 = 2.0;
 
-/// A particle's entry (its time, its bucket key, i64::MAX when not queued,
-/// and its links) or a bucket's sentinel, in 24 bytes.
+/// A particle's entry (its time, infinite when not queued, and its links)
+/// or a bucket's sentinel, in 16 bytes: four to a cache line.
 #[derive(Debug, Clone, Copy)]
 struct Node {
     time: f64,
-    key: i64,
     next: u32,
     prev: u32,
 }
@@ -76,17 +77,17 @@ impl CalendarQueue {
 
     #[inline(always)]
     fn unlink(&mut self, i: usize) {
-        let Node { key, next, prev, .. } = self.node[i];
+        let Node { time, next, prev } = self.node[i];
         self.node[prev as usize].next = next;
         self.node[next as usize].prev = prev;
-        self.finite -= (key != i64::MAX) as usize;
+        self.finite -= time.is_finite() as usize;
     }
 
     /// Puts i at the front of the list whose sentinel is `s`.
     #[inline(always)]
-    fn push_front(&mut self, s: usize, i: usize, time: f64, key: i64) {
+    fn push_front(&mut self, s: usize, i: usize, time: f64) {
         let first = self.node[s].next;
-        self.node[i] = Node { time, key, next: first, prev: s as u32 };
+        self.node[i] = Node { time, next: first, prev: s as u32 };
         self.node[first as usize].prev = i as u32;
         self.node[s].next = i as u32;
     }
@@ -95,26 +96,35 @@ impl CalendarQueue {
     fn link(&mut self, i: usize, t: f64) {
         if !t.is_finite() {
             let s = self.never();
-            self.push_front(s, i, t, i64::MAX);
+            self.push_front(s, i, t);
             return;
         }
-        let (s, k) = self.bucket_of(t);
-        self.push_front(s, i, t, k);
+        let s = self.bucket_of(t);
+        self.push_front(s, i, t);
         self.finite += 1;
     }
 
-    /// The sentinel and the key of the bucket for finite time `t`.
+    /// The calendar day of time `t` (i64::MAX for infinity). An entry is
+    /// due when its day is not after `cur`: it was linked into the bucket of
+    /// the later of its day and the `cur` of then, and `cur` never goes back
+    /// between rebuilds, so the day alone decides (no key is stored).
     #[inline(always)]
-    fn bucket_of(&self, t: f64) -> (usize, i64) {
-        // times are >= 0 on the rebased clock, so truncation is the floor
-        let k = ((t * self.inv_width) as i64).max(self.cur);
-        (self.n + ((k as usize) & self.mask), k)
+    fn key(&self, t: f64) -> i64 {
+        // times are >= 0 on the rebased clock, so truncation is the floor;
+        // the cast saturates at infinity
+        (t * self.inv_width) as i64
+    }
+
+    /// The sentinel of the bucket for finite time `t`.
+    #[inline(always)]
+    fn bucket_of(&self, t: f64) -> usize {
+        self.n + ((self.key(t).max(self.cur) as usize) & self.mask)
     }
 
     /// Empties every list and resets the sentinels.
     fn clear(&mut self) {
         for (s, nd) in self.node.iter_mut().enumerate().skip(self.n) {
-            *nd = Node { time: f64::INFINITY, key: i64::MAX, next: s as u32, prev: s as u32 };
+            *nd = Node { time: f64::INFINITY, next: s as u32, prev: s as u32 };
         }
         self.finite = 0;
     }
@@ -123,12 +133,12 @@ impl CalendarQueue {
 impl EventQueue for CalendarQueue {
     fn with_capacity(n: usize) -> Self {
         let nb = (2 * n).next_power_of_two().max(16);
-        let unqueued = Node { time: f64::INFINITY, key: i64::MAX, next: 0, prev: 0 };
+        let unqueued = Node { time: f64::INFINITY, next: 0, prev: 0 };
         let mut q = Self { node: vec![unqueued; n + nb + 1], n, mask: nb - 1, inv_width: 1.0, cur: 0, finite: 0 };
         q.clear();
         for i in 0..n {
             let s = q.never();
-            q.push_front(s, i, f64::INFINITY, i64::MAX);
+            q.push_front(s, i, f64::INFINITY);
         }
         q
     }
@@ -168,10 +178,14 @@ impl EventQueue for CalendarQueue {
         self.min_hinting(|_| {})
     }
 
+    fn bytes(&self) -> usize {
+        std::mem::size_of_val(self.node.as_slice())
+    }
+
     /// The sentinel of the bucket for `t` (the list that `set` links into).
     #[inline(always)]
     fn prefetch_for(&self, t: f64) {
-        crate::prefetch::prefetch(&self.node, self.bucket_of(t).0);
+        crate::prefetch::prefetch(&self.node, self.bucket_of(t));
     }
 
     /// Hints every entry of the current bucket (the ones met while looking
@@ -196,7 +210,7 @@ impl EventQueue for CalendarQueue {
                 let nd = &self.node[k];
                 hint(k);
                 // entries of a later year share the bucket; the earliest due one wins
-                let better = (nd.key <= self.cur) & (nd.time < bt);
+                let better = (self.key(nd.time) <= self.cur) & (nd.time < bt);
                 bt = select(better, nd.time, bt);
                 best = select(better, k, best);
                 k = nd.next as usize;
@@ -213,7 +227,7 @@ impl EventQueue for CalendarQueue {
             scanned += 1;
             if scanned > self.mask {
                 // a whole year empty: jump straight to the earliest entry
-                self.cur = self.node[..self.n].iter().map(|nd| nd.key).min().unwrap_or(i64::MAX);
+                self.cur = self.node[..self.n].iter().map(|nd| self.key(nd.time)).min().unwrap_or(i64::MAX);
                 scanned = 0;
             }
         }
@@ -260,6 +274,10 @@ impl EventQueue for TournamentTree {
             self.node[k] = self.winner(self.node[2 * k], self.node[2 * k + 1]);
             k /= 2;
         }
+    }
+
+    fn bytes(&self) -> usize {
+        std::mem::size_of_val(self.time.as_slice()) + std::mem::size_of_val(self.node.as_slice())
     }
 
     #[inline]
@@ -309,7 +327,8 @@ mod tests {
             q.set(i, nt);
             if step % 3 == 0 {
                 let j = (rnd() * n as f64) as usize % n;
-                let nt = now + rnd() * 5.0;
+                // sometimes due at once (a pair found overlapping)
+                let nt = if step % 15 == 0 { now } else { now + rnd() * 5.0 };
                 times[j] = nt;
                 q.set(j, nt);
             }
