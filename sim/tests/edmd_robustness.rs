@@ -42,9 +42,11 @@ fn inelastic_collapse_is_reported() {
     let err = r.unwrap_err();
     println!("{err}");
     match err {
-        SimError::InelasticCollapse { i, j, count, time, .. } => {
+        SimError::InelasticCollapse { i, j, count, window, time } => {
             assert!(i < 3 && j < 3 && i != j);
             assert!(count >= sim::edmd::engine::RAPID_COUNT);
+            // the span of `count` intervals, each shorter than RAPID_DT
+            assert!(window > 0.0 && window < count as f64 * sim::edmd::engine::RAPID_DT, "{window}");
             assert!(time > 1.0 && time < 20.0, "{time}");
         }
         e => panic!("unexpected {e}"),
