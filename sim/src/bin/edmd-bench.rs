@@ -22,15 +22,23 @@
 //! and warm-up cancelled (use a span of whole strain-remap periods, about
 //! 3.2 collisions per particle at the paper's parameters).
 //!
-//! Large systems: above about 2e4 disks the working set (about 200 bytes per
-//! disk) leaves the L2 cache and, with 4 KiB pages, the TLB's reach. This
+//! Large systems: the arrays the event loop touches take about 200 bytes per
+//! disk (`event_loop_mib` in the JSON: 0.36 MiB at N = 2000, 9.5 at 5e4, 19
+//! at 1e5). `--latency` prints what one scattered load costs here as an
+//! array grows (a dependent pointer chase, one JSON line per size): about
+//! 6-8 ns up to 1 MiB (the L2 cache), 40-50 ns from 3 to 8 MiB, and 125-140
+//! ns from 12 MiB on (the share of the last-level cache this guest gets is
+//! under 12 MiB), so between 5e4 and 1e5 most of an event's scattered
+//! loads go from the second regime to the third. Above about 2e4 disks the
+//! working set also outgrows, with 4 KiB pages, the TLB's reach. This
 //! binary, like `simulate`, allocates through `sim::huge_pages`, which backs
 //! arrays of 4 MiB and more with 2 MiB transparent huge pages where Linux
 //! allows it (1.2x at N = 1e5 here, nothing changes at N = 2000, results are
 //! the same); `huge_pages_kib` in the JSON is the memory that got them.
 //! The event loop also prefetches the records of the disks whose events come
-//! next (`EventQueue::min_hinting`: 1.1x at N = 1e5). Even so the cost per
-//! collision grows about 2.1x from N = 2000 to 1e5 while the instructions
+//! next (`EventQueue::min_hinting`: 1.1x at N = 1e5), and the queue's nodes
+//! are 16 bytes (1.06x at 1e5). Even so the cost per
+//! collision grows about 2.1-2.3x from N = 2000 to 1e5 while the instructions
 //! per collision stay flat: events are taken in time order, so each belongs
 //! to a disk at a random place in memory. A replay that prefetched the data
 //! of the exact future events (the event disk's records and the queue lines)
