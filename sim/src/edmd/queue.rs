@@ -205,12 +205,15 @@ impl EventQueue for CalendarQueue {
             let s = self.n + ((self.cur as usize) & self.mask);
             let mut best = s;
             let mut bt = f64::INFINITY;
+            // due: day <= cur, i.e. t * inv_width < cur + 1 (the same product
+            // that `key` truncates, so the same decision without a conversion)
+            let day_end = (self.cur + 1) as f64;
             let mut k = self.node[s].next as usize;
             while k != s {
                 let nd = &self.node[k];
                 hint(k);
                 // entries of a later year share the bucket; the earliest due one wins
-                let better = (self.key(nd.time) <= self.cur) & (nd.time < bt);
+                let better = (nd.time * self.inv_width < day_end) & (nd.time < bt);
                 bt = select(better, nd.time, bt);
                 best = select(better, k, best);
                 k = nd.next as usize;
