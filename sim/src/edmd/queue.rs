@@ -191,8 +191,10 @@ impl EventQueue for CalendarQueue {
     /// Hints every entry of the current bucket (the ones met while looking
     /// for the minimum; the others due in it come next) and the first entry
     /// of the next bucket, read from its sentinel (the sentinels are visited
-    /// in order, so that read hits the cache). That covers the disk of the
-    /// next event about half the time at the paper's parameters. Walking the
+    /// in order, so that read hits the cache). At the paper's parameters the
+    /// disk of an event had been hinted at the pop before in 78% of pops
+    /// (N = 2000 and 2e4; following the next bucket's list one node per pop
+    /// raised that to 82%, not worth its code). Walking the
     /// next bucket's whole list to cover more was measured slower: its nodes
     /// are themselves cache misses.
     #[inline(always)]
