@@ -205,15 +205,9 @@ fn scan_summary(sizes: &[usize], ns: &[Vec<f64>]) -> String {
 /// it needs, as the working set outgrows each cache level. Arrays of 4 MiB
 /// and more sit on huge pages, as the engine's do (`sim::huge_pages`).
 fn dependent_load_ns(bytes: usize, seed: u64) -> f64 {
-    use rand::{RngExt, SeedableRng};
     let lines = (bytes / 64).max(2);
-    let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
-    let mut cycle: Vec<u32> = (0..lines as u32).collect();
-    for i in (1..lines).rev() {
-        cycle.swap(i, rng.random_range(0..i));
-    }
     let mut next = vec![[0u64; 8]; lines];
-    for (line, &to) in next.iter_mut().zip(&cycle) {
+    for (line, &to) in next.iter_mut().zip(&random_cycle(lines, seed)) {
         line[0] = to as u64;
     }
     let mut k = 0usize;
@@ -227,6 +221,19 @@ fn dependent_load_ns(bytes: usize, seed: u64) -> f64 {
     }
     std::hint::black_box(k);
     start.elapsed().as_secs_f64() * 1e9 / steps as f64
+}
+
+/// A uniformly random cyclic permutation of 0..n (Sattolo's shuffle): from
+/// any k, following k -> cycle[k] visits all n before it returns, so the
+/// chase cannot settle in a short loop that fits in a cache.
+fn random_cycle(n: usize, seed: u64) -> Vec<u32> {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut cycle: Vec<u32> = (0..n as u32).collect();
+    for i in (1..n).rev() {
+        cycle.swap(i, rng.random_range(0..i));
+    }
+    cycle
 }
 
 /// CPU time of this thread (user + system) from /proc, 10 ms resolution:
@@ -318,7 +325,22 @@ fn main() {
 
 #[cfg(test)]
 mod tests {
-    use super::{median, scan_summary};
+    use super::{median, random_cycle, scan_summary};
+
+    /// One cycle through every line (a plain shuffle would leave short loops).
+    #[test]
+    fn pointer_chase_visits_every_line() {
+        for n in [2, 3, 64, 1000] {
+            let cycle = random_cycle(n, 7);
+            let (mut k, mut steps) = (cycle[0] as usize, 1);
+            while k != 0 {
+                k = cycle[k] as usize;
+                steps += 1;
+                assert!(steps <= n, "n = {n}: not one cycle");
+            }
+            assert_eq!(steps, n, "n = {n}");
+        }
+    }
 
     #[test]
     fn medians_of_odd_and_even_counts() {
