@@ -31,7 +31,8 @@ pub trait EventQueue {
     #[inline(always)]
     fn prefetch_for(&self, t: f64) {
         let _ = t;
-    }    /// Bytes of the arrays the event loop touches (for the cost analysis of
+    }
+    /// Bytes of the arrays the event loop touches (for the cost analysis of
     /// `edmd-bench`).
     fn bytes(&self) -> usize;
 }
