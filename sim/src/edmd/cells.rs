@@ -11,7 +11,9 @@
 pub const MIN_CELL_XI: f64 = 1.118_033_988_749_895;
 
 /// A disk's place in its cell's list, with the cell's column and row, in one
-/// 16-byte record (one cache line touched per list update).
+/// 16-byte record (one cache line touched per list update). (8-byte links
+/// with the columns and rows in an array apart saved 1.9 MiB at N = 1e5 and
+/// measured 0.998x there.)
 #[derive(Debug, Clone, Copy)]
 struct Link {
     next: u32,

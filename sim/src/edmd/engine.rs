@@ -39,7 +39,10 @@ pub struct Config {
     /// that divides L; at least sqrt(5)/2 along xi).
     pub cell_width: f64,
     /// Rebase the clock after this many collisions per particle when no
-    /// strain remap happens first.
+    /// strain remap happens first. (Rebuilding more often than the remaps
+    /// only costs: at N = 1e5, every 2, 1 and 0.5 collisions per particle
+    /// measured 0.96x, 0.92x and 0.89x; a rebuild costs about 240 ns per disk
+    /// at any N, most of it the full re-prediction.)
     pub rebase_collisions_per_particle: f64,
     /// Run the event loop's AVX-512 build when the CPU has it ([`crate::wide`]:
     /// the same trajectory bit for bit); false forces the portable build.
@@ -108,7 +111,9 @@ const _: () = assert!(std::mem::size_of::<Body>() == 64);
 const BODY_NONE: Body = Body { p: Particle { xi: 0.0, eta: 0.0, vx: 0.0, vy: 0.0, t: 0.0 }, coll_t: f64::INFINITY, exit: [f64::INFINITY; 2] };
 
 /// Inelastic-collapse watch of one disk: time of its last collision, start
-/// of the current run of rapid collisions and their number.
+/// of the current run of rapid collisions and their number. (A 16-byte
+/// version, the run's span in single precision, measured no faster at
+/// N = 1e5: 1.008x against 1.027x for a copy of the same binary.)
 #[derive(Debug, Clone, Copy)]
 struct Burst {
     last: f64,
@@ -451,7 +456,10 @@ impl<Q: EventQueue> System<Q> {
     /// The earliest queued event (disk, time), with the data of the disks
     /// due after it prefetched: they sit at random places in memory, and
     /// their first loads then overlap this event instead of stalling the next
-    /// ones (1.1x at N = 1e5; no effect when everything is in cache).
+    /// ones (1.1x at N = 1e5; no effect when everything is in cache). Going
+    /// one step further, prefetching at each event the sentinels of the cells
+    /// that the disks hinted at the event before will scan on their next
+    /// crossing, measured 0.91x (four such disks) and 0.92x (one) at 1e5.
     #[inline(always)]
     fn next_event(&mut self) -> (usize, f64) {
         let (body, partner, grid) = (&self.body, &self.partner, &self.grid);
@@ -870,9 +878,11 @@ impl<Q: EventQueue> System<Q> {
 
     /// Renumbers the disks (all at local time 0, wrapped) in the order of
     /// their cells, row by row: disks that can meet are then close in
-    /// memory. The event loop is bound by memory latency, and without this
-    /// the slots of neighbours are random, so that nearly every disk a scan
-    /// touches is a cache miss (worst at large N). Only the per-disk state
+    /// memory. When it came (050aecf) it gained 1.3x at N = 2e4 and 1e5,
+    /// mostly through the TLB; since huge pages and the queue's hints,
+    /// disabling it measured 0.998x at 1e5 (12 interleaved rounds). It stays:
+    /// it costs about 1% there, and the sums over disks follow its order
+    /// (results would change in the last digits without it). Only the per-disk state
     /// that survives a rebuild is moved (predictions are redone anyway), and
     /// the cell lists are rebuilt in the new numbering.
     fn renumber_by_cell(&mut self) {
