@@ -6,6 +6,7 @@
 //!  [--density 0.02] [--shear-rate 6.32e-3] [--cell-width 5] [--queue calendar|tree]
 //!  [--warmup 50] [--seed 1] [--rebase 20] [--scan [--rounds 1]] [--portable]`
 //! `edmd-bench --latency`
+//! `edmd-bench --prefetch-ab A,B [--rounds 40] [--chunk 0.5] [--n ...]`
 //! `--rebase C` rebuilds (rebase, rebin, renumber, re-predict) at least every
 //! C collisions per particle (`Config::rebase_collisions_per_particle`).
 //! `--portable` runs the portable build of the event loop even where the
@@ -36,8 +37,15 @@
 //! allows it (1.2x at N = 1e5 here, nothing changes at N = 2000, results are
 //! the same); `huge_pages_kib` in the JSON is the memory that got them.
 //! The event loop also prefetches the records of the disks whose events come
-//! next (`EventQueue::min_hinting`: 1.1x at N = 1e5), and the queue's nodes
-//! are 16 bytes (1.06x at 1e5). Even so the cost per
+//! next (`EventQueue::min_hinting`: 1.09x at N = 1e5) and, from 1e4 disks on,
+//! the queue slots and cells that an event will need (1.10x more at 1e5; see
+//! `sim::edmd::prefetch`), and the queue's nodes are 16 bytes (1.06x at
+//! 1e5). `--prefetch-ab A,B` times two choices of those prefetches (bits of
+//! `sim::edmd::prefetch`) on one system, in turn, in chunks of `--chunk`
+//! collisions per particle, `--rounds` pairs of chunks: both see the same
+//! state and the same moment of a noisy host, so the median ratio is good to
+//! about 0.5% with 500 rounds (a binary against a copy of itself through
+//! `scripts/bench-ab` is good to 3-5% with 30). Even so the cost per
 //! collision grows about 2.1-2.3x from N = 2000 to 1e5 while the instructions
 //! per collision stay flat: events are taken in time order, so each belongs
 //! to a disk at a random place in memory. A replay that prefetched the data
@@ -74,14 +82,18 @@ struct Args {
     portable: bool,
     rebase: f64,
     latency: bool,
+    /// `--prefetch-ab A,B`: two sets of `sim::edmd::prefetch` bits.
+    prefetch_ab: Option<(u8, u8)>,
+    chunk: f64,
 }
 
 fn parse() -> Result<Args, String> {
     let mut a = Args {
         alpha: 0.9, n: 2000, cpp: 200.0, density: 0.02, shear: 6.32e-3, cell: Config::default().cell_width,
         queue: "calendar".into(), warmup: 50.0, seed: 1, scan: false, rounds: 1, portable: false,
-        rebase: Config::default().rebase_collisions_per_particle, latency: false,
+        rebase: Config::default().rebase_collisions_per_particle, latency: false, prefetch_ab: None, chunk: 0.5,
     };
+    let mut rounds_given = false;
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
         let flag = match k.as_str() {
@@ -107,7 +119,24 @@ fn parse() -> Result<Args, String> {
             "--rebase" => a.rebase = f()?,
             "--warmup" => a.warmup = f()?,
             "--seed" => a.seed = v.parse().map_err(|e| format!("{k} {v}: {e}"))?,
+            "--chunk" => {
+                a.chunk = f()?;
+                if !(a.chunk > 0.0) {
+                    return Err(format!("{k} {v}: must be a positive number of collisions per particle"));
+                }
+            }
+            "--prefetch-ab" => {
+                let bits = |x: &str| {
+                    x.trim().parse::<u8>().ok().filter(|&b| b <= sim::edmd::prefetch::ALL).ok_or(format!(
+                        "{k} {v}: expected two sets of prefetch bits A,B, each 0..={}",
+                        sim::edmd::prefetch::ALL
+                    ))
+                };
+                let (x, y) = v.split_once(',').ok_or(format!("{k} {v}: expected A,B"))?;
+                a.prefetch_ab = Some((bits(x)?, bits(y)?));
+            }
             "--rounds" => {
+                rounds_given = true;
                 a.rounds = v.parse().map_err(|e| format!("{k} {v}: {e}"))?;
                 if a.rounds == 0 {
                     return Err(format!("{k} {v}: must be at least 1"));
@@ -115,6 +144,9 @@ fn parse() -> Result<Args, String> {
             }
             _ => return Err(format!("unknown argument {k}")),
         }
+    }
+    if a.prefetch_ab.is_some() && !rounds_given {
+        a.rounds = 40;
     }
     Ok(a)
 }
@@ -175,6 +207,56 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<(String, f64),
         huge_pages_kib().map_or("null".to_string(), |k| k.to_string())
     );
     Ok((line, ns_per_collision))
+}
+
+/// `--prefetch-ab A,B`: one system, run in chunks of `a.chunk` collisions
+/// per particle with prefetch bits A and B in turn (ABBA order), so that both
+/// see the same state and the same minute of a noisy host. Prefetches are
+/// hints, so the trajectory does not depend on the choice. The JSON gives
+/// the median and quartiles over rounds of the throughput ratio B / A of a
+/// round's two chunks.
+fn prefetch_ab(a: &Args, (bits_a, bits_b): (u8, u8)) -> Result<String, sim::SimError> {
+    let n = a.n;
+    let t_s = if a.shear > 0.0 { steady_temperature_estimate(a.alpha, a.density, a.shear) } else { 1.0 };
+    let params = SystemParams {
+        n_particles: n, density: a.density, alpha: a.alpha, shear_rate: a.shear, initial_temperature: t_s,
+    };
+    let mut sys: System = System::with_config(
+        &params, a.seed, Config { cell_width: a.cell, wide: !a.portable, rebase_collisions_per_particle: a.rebase },
+    )?;
+    sys.advance_collisions((a.warmup * n as f64 / 2.0) as u64)?;
+    let k = ((a.chunk * n as f64 / 2.0) as u64).max(1);
+    let mut chunk = |bits: u8| -> Result<f64, sim::SimError> {
+        sys.set_prefetch(bits);
+        let start = Instant::now();
+        sys.advance_collisions(k)?;
+        Ok(start.elapsed().as_secs_f64())
+    };
+    let (mut ratios, mut ns_a, mut ns_b) = (Vec::new(), Vec::new(), Vec::new());
+    for round in 0..a.rounds {
+        let (ta, tb) = if round % 2 == 0 {
+            let ta = chunk(bits_a)?;
+            (ta, chunk(bits_b)?)
+        } else {
+            let tb = chunk(bits_b)?;
+            (chunk(bits_a)?, tb)
+        };
+        ratios.push(ta / tb);
+        ns_a.push(ta * 1e9 / k as f64);
+        ns_b.push(tb * 1e9 / k as f64);
+    }
+    let q = |p: f64| quantile(&ratios, p);
+    Ok(format!(
+        "{{\"prefetch_ab\":[{bits_a},{bits_b}],\"n\":{n},\"rounds\":{},\"chunk_collisions\":{k},\"ns_per_collision\":[{:.1},{:.1}],\"ratio_b_over_a\":{:.4},\"quartiles\":[{:.4},{:.4}],\"fingerprint\":\"{:016x}\"}}",
+        a.rounds, median(ns_a), median(ns_b), q(0.5), q(0.25), q(0.75), fingerprint(&sys)
+    ))
+}
+
+/// Quantile p of `v` (nearest rank).
+fn quantile(v: &[f64], p: f64) -> f64 {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    v[((p * (v.len() - 1) as f64).round() as usize).min(v.len() - 1)]
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -293,6 +375,16 @@ fn main() {
         }
         return;
     }
+    if let Some(ab) = a.prefetch_ab {
+        match prefetch_ab(&a, ab) {
+            Ok(line) => println!("{line}"),
+            Err(e) => {
+                eprintln!("edmd-bench: {e}");
+                std::process::exit(1);
+            }
+        }
+        return;
+    }
     let sizes: Vec<usize> = if a.scan { vec![500, 1000, 2000, 5000, 10_000, 20_000, 50_000, 100_000] } else { vec![a.n] };
     let rounds = if a.scan { a.rounds } else { 1 };
     let mut ns = Vec::with_capacity(rounds);
@@ -325,7 +417,15 @@ fn main() {
 
 #[cfg(test)]
 mod tests {
-    use super::{median, random_cycle, scan_summary};
+    use super::{median, quantile, random_cycle, scan_summary};
+
+    /// Nearest-rank quantiles of a small sample, unsorted on input.
+    #[test]
+    fn quantiles_by_nearest_rank() {
+        let v = [5.0, 1.0, 4.0, 2.0, 3.0];
+        assert_eq!([quantile(&v, 0.0), quantile(&v, 0.25), quantile(&v, 0.5), quantile(&v, 0.75), quantile(&v, 1.0)], [1.0, 2.0, 3.0, 4.0, 5.0]);
+        assert_eq!(quantile(&[7.0], 0.25), 7.0);
+    }
 
     /// One cycle through every line (a plain shuffle would leave short loops).
     #[test]

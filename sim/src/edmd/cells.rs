@@ -89,6 +89,12 @@ impl CellGrid {
         crate::prefetch::prefetch(&self.link, i);
     }
 
+    /// Prefetches cell c's sentinel (its list's first link).
+    #[inline(always)]
+    pub fn prefetch_cell(&self, c: usize) {
+        crate::prefetch::prefetch(&self.link, self.n + c);
+    }
+
     /// Bytes of the list records (particles' and sentinels').
     pub fn bytes(&self) -> usize {
         std::mem::size_of_val(self.link.as_slice())

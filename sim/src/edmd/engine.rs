@@ -16,7 +16,9 @@
 //! collision), lists have sentinels, a disk's state and pending times share
 //! one cache line, disks are renumbered in cell order at each rebuild, and
 //! the records of the disks whose events come next are prefetched from the
-//! queue's hints ([`super::queue::EventQueue::min_hinting`]).
+//! queue's hints ([`super::queue::EventQueue::min_hinting`]), and in large
+//! systems the cells and queue slots that an event will touch are
+//! prefetched at its start ([`prefetch`]).
 //! The loop itself is compiled twice, portable and for AVX-512 (more
 //! registers, fewer spills), and the AVX-512 build runs where the CPU has it
 //! ([`crate::wide`]; same results bit for bit). Its hot callees are
@@ -65,12 +67,42 @@ impl Default for Config {
 pub const RAPID_COUNT: u32 = 20;
 pub const RAPID_DT: f64 = 1e-6;
 
-/// From this N on, a crossing prefetches the queue slot it will be
-/// rescheduled into: the queue's sentinels (16 bytes, 2-4 per disk) have then
-/// left the second-level cache, and the prefetch gained 1.03-1.10x at
-/// N = 1e5 (`scripts/bench-ab`, 20-30 rounds); at N = 2000 it measured 0.97x
-/// (60 rounds: it costs instructions and saves nothing there).
-pub const PREFETCH_SLOT_MIN_N: usize = 10_000;
+/// From this N on, the event loop issues all its prefetches ([`prefetch`]),
+/// not only the queue's hints: the working set (about 200 bytes per disk)
+/// has then left the second-level cache. Below it they cost instructions and
+/// save nothing (all of `prefetch::ALL` but the hints: 0.96x at N = 5000,
+/// 1.00 at 1e4, 1.05 at 2e4; `edmd-bench --prefetch-ab 1,31`).
+pub const PREFETCH_DEEP_MIN_N: usize = 10_000;
+
+/// The event loop's software prefetches, as bits (see
+/// [`System::set_prefetch`]); each only hides memory latency. Measured at
+/// N = 1e5 with `edmd-bench --n 100000 --warmup 2 --prefetch-ab A,B --rounds 500
+/// --chunk 0.1` (one system run in turn with both choices; median of 500
+/// paired chunks, about +-0.005; the same choice twice gave 0.996):
+/// the hints 1.09x over none; all 1.10x over the hints alone (the queue slot
+/// 1.06x of that, and each of the other three 1.02-1.03x over all but it,
+/// together 1.06x). (Prefetching also, after each event, the cells or the
+/// partner that the queue's runner-up will need measured 1.01x: dropped.)
+pub mod prefetch {
+    /// The queue's hints: the records of the disks due next
+    /// ([`super::super::queue::EventQueue::min_hinting`]).
+    pub const HINTS: u8 = 1;
+    /// The queue also hints the second entry of the next bucket.
+    pub const HINTS_AHEAD: u8 = 2;
+    /// A crossing prefetches the cells it will scan before it updates lists.
+    pub const CROSSING_CELLS: u8 = 4;
+    /// A collision prefetches both disks' 3x3 blocks of cells first.
+    pub const COLLISION_STENCILS: u8 = 8;
+    /// A crossing prefetches the queue slot it will be rescheduled into.
+    pub const QUEUE_SLOT: u8 = 16;
+    pub const ALL: u8 = 31;
+
+    /// The choice for N disks: all from [`super::PREFETCH_DEEP_MIN_N`] on,
+    /// the hints only below.
+    pub fn default_for(n: usize) -> u8 {
+        if n >= super::PREFETCH_DEEP_MIN_N { ALL } else { HINTS }
+    }
+}
 
 /// What particle i has scheduled. The exit times through the walls of its
 /// cell are kept per axis: a crossing along one axis leaves the exit along
@@ -162,8 +194,8 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     stale: u64,
     max_overlap: f64,
     virial: [f64; 3],
-    /// Prefetch a crossing disk's new queue slot (N >= [`PREFETCH_SLOT_MIN_N`]).
-    prefetch_queue_slot: bool,
+    /// Which software prefetches the loop issues ([`prefetch`] bits).
+    prefetch: u8,
     /// Side of each pending exit: +1 upper wall, -1 lower wall.
     exit_side: Vec<[i8; 2]>,
     burst: Vec<Burst>,
@@ -243,7 +275,7 @@ impl<Q: EventQueue> System<Q> {
             stale: 0,
             max_overlap: 0.0,
             virial: [0.0; 3],
-            prefetch_queue_slot: n >= PREFETCH_SLOT_MIN_N,
+            prefetch: 0, // set below, with the queue's part
             exit_side: vec![[1; 2]; n],
             burst: vec![Burst { last: f64::NEG_INFINITY, start: 0.0, count: 0 }; n],
             collisions_at_rebuild: 0,
@@ -268,6 +300,7 @@ impl<Q: EventQueue> System<Q> {
         s.phase_y = phases(s.grid.ny);
         // offsets within a cell, slightly beyond it by round-off at most
         s.phase_terms = taylor_terms(1.01 * 2.0 * std::f64::consts::PI / s.grid.nx.min(s.grid.ny) as f64);
+        s.set_prefetch(prefetch::default_for(n));
         s.rebuild(false);
         Ok(s)
     }
@@ -305,6 +338,19 @@ impl<Q: EventQueue> System<Q> {
     pub fn wide(&self) -> bool {
         self.wide
     }
+    /// The software prefetches in use ([`prefetch`] bits).
+    pub fn prefetch(&self) -> u8 {
+        self.prefetch
+    }
+
+    /// Chooses the software prefetches ([`prefetch`] bits; others ignored).
+    /// They are hints only: the trajectory is the same bit for bit with any
+    /// choice (for `edmd-bench --prefetch-ab`, which times them in turn).
+    pub fn set_prefetch(&mut self, bits: u8) {
+        self.prefetch = bits & prefetch::ALL;
+        self.queue.set_lookahead(self.prefetch & prefetch::HINTS_AHEAD != 0);
+    }
+
     pub fn cells(&self) -> (usize, usize) {
         (self.grid.nx, self.grid.ny)
     }
@@ -462,6 +508,9 @@ impl<Q: EventQueue> System<Q> {
     /// crossing, measured 0.91x (four such disks) and 0.92x (one) at 1e5.
     #[inline(always)]
     fn next_event(&mut self) -> (usize, f64) {
+        if self.prefetch & prefetch::HINTS == 0 {
+            return self.queue.min();
+        }
         let (body, partner, grid) = (&self.body, &self.partner, &self.grid);
         self.queue.min_hinting(|k| {
             crate::prefetch::prefetch(body, k);
@@ -719,6 +768,15 @@ impl<Q: EventQueue> System<Q> {
     #[inline(always)]
     fn collide(&mut self, i: usize, j: usize) -> Result<(), SimError> {
         let t = self.now;
+        if self.prefetch & prefetch::COLLISION_STENCILS != 0 {
+            for k in [i, j] {
+                let cells = self.stencil(k);
+                // the first and last cell of each row: a row's three sentinels span 48 bytes
+                for c in [0, 2, 3, 5, 6, 8] {
+                    self.grid.prefetch_cell(cells[c]);
+                }
+            }
+        }
         let mut pi = self.frame.stream(&self.body[i].p, t);
         let mut pj = self.frame.stream(&self.body[j].p, t);
         let (r, g) = self.frame.relative(&pi, &pj, self.frame.gamma(t));
@@ -789,12 +847,22 @@ impl<Q: EventQueue> System<Q> {
             q.eta += shift;
             (cx, moved)
         };
+        let new_cells = if AXIS == 0 {
+            CellGrid::around(cy, ny).map(|row| row * nx + beyond)
+        } else {
+            CellGrid::around(cx, nx).map(|col| beyond * nx + col)
+        };
+        if self.prefetch & prefetch::CROSSING_CELLS != 0 {
+            for c in new_cells {
+                self.grid.prefetch_cell(c);
+            }
+        }
         self.body[i].p = q;
         self.grid.remove(i);
         self.grid.insert_at(i, cx, cy);
         let mut pe = self.sched(i);
         (pe.exit[AXIS], self.exit_side[i][AXIS]) = if AXIS == 0 { self.exit_xi(i) } else { self.exit_eta(i) };
-        if self.prefetch_queue_slot {
+        if self.prefetch & prefetch::QUEUE_SLOT != 0 {
             // the scans below rarely bring the event forward: i's new slot
             // in the queue is most likely the one for the time known now
             self.queue.prefetch_for(pe.time());
@@ -805,11 +873,6 @@ impl<Q: EventQueue> System<Q> {
             self.queue.set(i, pe.time());
             return;
         }
-        let new_cells = if AXIS == 0 {
-            CellGrid::around(cy, ny).map(|row| row * nx + beyond)
-        } else {
-            CellGrid::around(cx, nx).map(|col| beyond * nx + col)
-        };
         let (best, partner) = self.scan_cells(&q, new_cells, (pe.coll_t, pe.partner));
         // (an old partner still valid has partner_count = count[partner])
         (pe.coll_t, pe.partner, pe.partner_count) = (best, partner, self.count_of(partner));
@@ -1066,21 +1129,36 @@ mod tests {
         }
     }
 
-    /// The queue-slot prefetch (on from PREFETCH_SLOT_MIN_N) is a hint only:
-    /// forced on for a small system, the trajectory is the same bit for bit.
+    /// Prefetches are hints only: with none, the hints alone, every one
+    /// (the default from PREFETCH_DEEP_MIN_N on) and a choice switched at
+    /// every step, the trajectory is the same bit for bit.
     #[test]
-    fn queue_slot_prefetch_changes_nothing() {
+    fn prefetch_choices_change_nothing() {
         let params = SystemParams { n_particles: 400, density: 0.02, alpha: 0.9, shear_rate: 0.01, initial_temperature: 0.1 };
-        let mut plain: System = System::new(&params, 5).unwrap();
-        let mut hinted: System = System::new(&params, 5).unwrap();
-        assert!(!plain.prefetch_queue_slot);
-        hinted.prefetch_queue_slot = true;
-        for _ in 0..5 {
-            plain.advance_collisions(2000).unwrap();
-            hinted.advance_collisions(2000).unwrap();
-            assert_eq!(plain.time().to_bits(), hinted.time().to_bits());
-            let bits = |s: &System| s.state().iter().flat_map(|q| [q.0, q.1, q.2, q.3]).map(f64::to_bits).collect::<Vec<_>>();
-            assert_eq!(bits(&plain), bits(&hinted));
+        let new = |bits: u8| {
+            let mut s: System = System::new(&params, 5).unwrap();
+            s.set_prefetch(bits);
+            s
+        };
+        assert_eq!(System::new(&params, 5).unwrap().prefetch(), prefetch::HINTS);
+        assert_eq!(prefetch::default_for(PREFETCH_DEEP_MIN_N), prefetch::ALL);
+        let mut runs = [new(0), new(prefetch::HINTS), new(prefetch::ALL), new(0)];
+        let bits = |s: &System| s.state().iter().flat_map(|q| [q.0, q.1, q.2, q.3]).map(f64::to_bits).collect::<Vec<_>>();
+        for round in 0..5u8 {
+            for s in &mut runs[..3] {
+                s.advance_collisions(2000).unwrap();
+            }
+            for k in 0..2000u32 {
+                let choice = (k as u8).wrapping_mul(7).wrapping_add(round) & prefetch::ALL;
+                runs[3].set_prefetch(choice);
+                runs[3].advance_collisions(1).unwrap();
+            }
+            let want = bits(&runs[0]);
+            for s in &runs[1..] {
+                assert_eq!(s.collisions(), runs[0].collisions());
+                assert_eq!(s.time().to_bits(), runs[0].time().to_bits());
+                assert_eq!(bits(s), want);
+            }
         }
     }
 

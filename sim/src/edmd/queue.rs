@@ -32,6 +32,10 @@ pub trait EventQueue {
     fn prefetch_for(&self, t: f64) {
         let _ = t;
     }
+    /// Hint further ahead in [`EventQueue::min_hinting`] (if the queue can).
+    fn set_lookahead(&mut self, on: bool) {
+        let _ = on;
+    }
     /// Bytes of the arrays the event loop touches (for the cost analysis of
     /// `edmd-bench`).
     fn bytes(&self) -> usize;
@@ -67,6 +71,8 @@ pub struct CalendarQueue {
     inv_width: f64,
     cur: i64,
     finite: usize,
+    /// Hint the second entry of the next bucket too.
+    lookahead: bool,
 }
 
 impl CalendarQueue {
@@ -137,7 +143,7 @@ impl EventQueue for CalendarQueue {
         // measured 0.98x, 0.93x and 1.00x at N = 1e5
         let nb = (2 * n).next_power_of_two().max(16);
         let unqueued = Node { time: f64::INFINITY, next: 0, prev: 0 };
-        let mut q = Self { node: vec![unqueued; n + nb + 1], n, mask: nb - 1, inv_width: 1.0, cur: 0, finite: 0 };
+        let mut q = Self { node: vec![unqueued; n + nb + 1], n, mask: nb - 1, inv_width: 1.0, cur: 0, finite: 0, lookahead: false };
         q.clear();
         for i in 0..n {
             let s = q.never();
@@ -185,6 +191,10 @@ impl EventQueue for CalendarQueue {
         std::mem::size_of_val(self.node.as_slice())
     }
 
+    fn set_lookahead(&mut self, on: bool) {
+        self.lookahead = on;
+    }
+
     /// The sentinel of the bucket for `t` (the list that `set` links into).
     #[inline(always)]
     fn prefetch_for(&self, t: f64) {
@@ -194,12 +204,14 @@ impl EventQueue for CalendarQueue {
     /// Hints every entry of the current bucket (the ones met while looking
     /// for the minimum; the others due in it come next) and the first entry
     /// of the next bucket, read from its sentinel (the sentinels are visited
-    /// in order, so that read hits the cache). At the paper's parameters the
-    /// disk of an event had been hinted at the pop before in 78% of pops
-    /// (N = 2000 and 2e4; following the next bucket's list one node per pop
-    /// raised that to 82%, not worth its code). Walking the
-    /// next bucket's whole list to cover more was measured slower: its nodes
-    /// are themselves cache misses.
+    /// in order, so that read hits the cache), and with
+    /// [`EventQueue::set_lookahead`] the second entry of the next bucket too,
+    /// read from the first (prefetched at the pops before). At the paper's
+    /// parameters the disk of an event had been hinted at the pop before in
+    /// 78% of pops without the lookahead (N = 2000 and 2e4), 82% with it; it
+    /// gains 1.03x at N = 1e5 and costs a little at 2000 (see
+    /// `engine::prefetch`). Walking the next bucket's whole list to cover
+    /// more was measured slower: its nodes are themselves cache misses.
     #[inline(always)]
     fn min_hinting(&mut self, mut hint: impl FnMut(usize)) -> (usize, f64) {
         if self.finite == 0 {
@@ -228,6 +240,13 @@ impl EventQueue for CalendarQueue {
                 if next < self.n {
                     crate::prefetch::prefetch(&self.node, next);
                     hint(next);
+                    if self.lookahead {
+                        let after = self.node[next].next as usize;
+                        if after < self.n {
+                            crate::prefetch::prefetch(&self.node, after);
+                            hint(after);
+                        }
+                    }
                 }
                 return (best, bt);
             }
