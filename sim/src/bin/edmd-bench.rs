@@ -30,7 +30,12 @@
 //! 6-8 ns up to 1 MiB (the L2 cache), 40-50 ns from 3 to 8 MiB, and 125-140
 //! ns from 12 MiB on (the share of the last-level cache this guest gets is
 //! under 12 MiB), so between 5e4 and 1e5 most of an event's scattered
-//! loads go from the second regime to the third. Above about 2e4 disks the
+//! loads go from the second regime to the third. The share that still hits
+//! the fast cache keeps falling beyond: with `--warmup 2
+//! --collisions-per-particle 4`, 2.9 us per collision at 1e5, 3.2 at 2e5,
+//! 5.1 at 5e5 and 6.6-7.0 at 1e6 (190 MiB; one load still costs about 140
+//! ns there, so an event then waits for about 4 loads in a row, against
+//! about 1 at 1e5, beyond the 1.3 us of N = 500). Above about 2e4 disks the
 //! working set also outgrows, with 4 KiB pages, the TLB's reach. This
 //! binary, like `simulate`, allocates through `sim::huge_pages`, which backs
 //! arrays of 4 MiB and more with 2 MiB transparent huge pages where Linux
