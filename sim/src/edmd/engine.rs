@@ -81,8 +81,9 @@ pub const PREFETCH_DEEP_MIN_N: usize = 10_000;
 /// paired chunks, about +-0.005; the same choice twice gave 0.996):
 /// the hints 1.09x over none; all 1.10x over the hints alone (the queue slot
 /// 1.06x of that, and each of the other three 1.02-1.03x over all but it,
-/// together 1.06x). (Prefetching also, after each event, the cells or the
-/// partner that the queue's runner-up will need measured 1.01x: dropped.)
+/// together 1.06x). Dropped: prefetching also, after each event, the cells
+/// or the partner that the queue's runner-up will need (1.01x), and the
+/// cells into the second-level cache only, hint T1 (0.98x).
 pub mod prefetch {
     /// The queue's hints: the records of the disks due next
     /// ([`super::super::queue::EventQueue::min_hinting`]).
