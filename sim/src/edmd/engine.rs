@@ -82,8 +82,12 @@ pub const PREFETCH_DEEP_MIN_N: usize = 10_000;
 /// the hints 1.09x over none; all 1.10x over the hints alone (the queue slot
 /// 1.06x of that, and each of the other three 1.02-1.03x over all but it,
 /// together 1.06x). Dropped: prefetching also, after each event, the cells
-/// or the partner that the queue's runner-up will need (1.01x), and the
-/// cells into the second-level cache only, hint T1 (0.98x).
+/// or the partner that the queue's runner-up (the second due entry of the
+/// current bucket) will need (1.01x), or the first disk of each of those
+/// cells, read from the cells' sentinels (1.04x at 1e5 and 1.03 at 1e6, but
+/// 1.00 at 5e4, 0.99 at 2e4 and 0.95 at 2000, and tracking the runner-up
+/// costs every pop); and the cells into the second-level cache only, hint
+/// T1 (0.98x).
 pub mod prefetch {
     /// The queue's hints: the records of the disks due next
     /// ([`super::super::queue::EventQueue::min_hinting`]).
