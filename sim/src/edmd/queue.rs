@@ -210,8 +210,10 @@ impl EventQueue for CalendarQueue {
     /// parameters the disk of an event had been hinted at the pop before in
     /// 78% of pops without the lookahead (N = 2000 and 2e4), 82% with it; it
     /// gains 1.03x at N = 1e5 and costs a little at 2000 (see
-    /// `engine::prefetch`). Walking the next bucket's whole list to cover
-    /// more was measured slower: its nodes are themselves cache misses.
+    /// `engine::prefetch`; hinting the first entry two buckets on when the
+    /// next bucket is empty added nothing measurable, 1.017 against 1.015).
+    /// Walking the next bucket's whole list to cover more was measured
+    /// slower: its nodes are themselves cache misses.
     #[inline(always)]
     fn min_hinting(&mut self, mut hint: impl FnMut(usize)) -> (usize, f64) {
         if self.finite == 0 {
