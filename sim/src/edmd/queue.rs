@@ -211,7 +211,8 @@ impl EventQueue for CalendarQueue {
     /// 78% of pops without the lookahead (N = 2000 and 2e4), 82% with it; it
     /// gains 1.03x at N = 1e5 and costs a little at 2000 (see
     /// `engine::prefetch`; hinting the first entry two buckets on when the
-    /// next bucket is empty added nothing measurable, 1.017 against 1.015).
+    /// next bucket is empty added nothing measurable: the lookahead gained
+    /// 1.015-1.019x with it, 1.012-1.017x without).
     /// Walking the next bucket's whole list to cover more was measured
     /// slower: its nodes are themselves cache misses.
     #[inline(always)]
