@@ -209,7 +209,7 @@ impl EventQueue for CalendarQueue {
     /// read from the first (prefetched at the pops before). At the paper's
     /// parameters the disk of an event had been hinted at the pop before in
     /// 78% of pops without the lookahead (N = 2000 and 2e4), 82% with it; it
-    /// gains 1.03x at N = 1e5 and costs a little at 2000 (see
+    /// gains 1.01-1.03x at N = 1e5 and costs a little at 2000 (see
     /// `engine::prefetch`; hinting the first entry two buckets on when the
     /// next bucket is empty added nothing measurable: the lookahead gained
     /// 1.015-1.019x with it, 1.012-1.017x without).
