@@ -171,7 +171,9 @@ fn steady_temperature_estimate(alpha: f64, n: f64, a: f64) -> f64 {
 }
 
 /// One timed run: its JSON line and its cost in ns per collision.
-fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<(String, f64), sim::SimError> {
+/// The benchmark's system of n disks after the warm-up, and the starting
+/// temperature it was given.
+fn warmed_up<Q: EventQueue>(a: &Args, n: usize) -> Result<(System<Q>, f64), sim::SimError> {
     let t_s = if a.shear > 0.0 { steady_temperature_estimate(a.alpha, a.density, a.shear) } else { 1.0 };
     let params = SystemParams {
         n_particles: n, density: a.density, alpha: a.alpha, shear_rate: a.shear, initial_temperature: t_s,
@@ -180,6 +182,11 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<(String, f64),
         &params, a.seed, Config { cell_width: a.cell, wide: !a.portable, rebase_collisions_per_particle: a.rebase },
     )?;
     sys.advance_collisions((a.warmup * n as f64 / 2.0) as u64)?;
+    Ok((sys, t_s))
+}
+
+fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<(String, f64), sim::SimError> {
+    let (mut sys, t_s) = warmed_up::<Q>(a, n)?;
     let (c0, e0, s0) = (sys.collisions(), sys.events(), sys.stale_events());
     let k = (cpp * n as f64 / 2.0) as u64;
     let start = Instant::now();
@@ -222,14 +229,7 @@ fn measure<Q: EventQueue>(a: &Args, n: usize, cpp: f64) -> Result<(String, f64),
 /// round's two chunks.
 fn prefetch_ab(a: &Args, (bits_a, bits_b): (u8, u8)) -> Result<String, sim::SimError> {
     let n = a.n;
-    let t_s = if a.shear > 0.0 { steady_temperature_estimate(a.alpha, a.density, a.shear) } else { 1.0 };
-    let params = SystemParams {
-        n_particles: n, density: a.density, alpha: a.alpha, shear_rate: a.shear, initial_temperature: t_s,
-    };
-    let mut sys: System = System::with_config(
-        &params, a.seed, Config { cell_width: a.cell, wide: !a.portable, rebase_collisions_per_particle: a.rebase },
-    )?;
-    sys.advance_collisions((a.warmup * n as f64 / 2.0) as u64)?;
+    let (mut sys, _) = warmed_up::<CalendarQueue>(a, n)?;
     let k = ((a.chunk * n as f64 / 2.0) as u64).max(1);
     let mut chunk = |bits: u8| -> Result<f64, sim::SimError> {
         sys.set_prefetch(bits);
