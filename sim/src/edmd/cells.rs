@@ -25,7 +25,12 @@ struct Link {
 /// Cell lists: each cell is a circular doubly linked list through its own
 /// sentinel record (`link[n + c]` for cell c), so that inserting and removing
 /// never test for an end of list (such tests are mispredicted half the time
-/// in a dilute gas, where a cell holds 0 or 1 disk).
+/// in a dilute gas, where a cell holds 0 or 1 disk). (Cells as small arrays,
+/// a 16-byte record with the count and the first 3 disks and a spill list
+/// for more, gave the same trajectories but 0.97x at N = 1e5 and 0.93x at
+/// 2000: a scan reads the sentinel, then the links and records of its disks
+/// in parallel, so the arrays save no step of the chain, only a load beside
+/// it, and cost instructions.)
 #[derive(Debug, Clone)]
 pub struct CellGrid {
     pub nx: usize,
