@@ -150,8 +150,13 @@ fn parse() -> Result<Args, String> {
             _ => return Err(format!("unknown argument {k}")),
         }
     }
-    if a.prefetch_ab.is_some() && !rounds_given {
-        a.rounds = 40;
+    if a.prefetch_ab.is_some() {
+        if a.queue != "calendar" {
+            return Err(format!("--prefetch-ab times the calendar queue's prefetches; --queue {} has none", a.queue));
+        }
+        if !rounds_given {
+            a.rounds = 40;
+        }
     }
     Ok(a)
 }
