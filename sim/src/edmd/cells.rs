@@ -30,7 +30,17 @@ struct Link {
 /// for more, gave the same trajectories but 0.97x at N = 1e5 and 0.93x at
 /// 2000: a scan reads the sentinel, then the links and records of its disks
 /// in parallel, so the arrays save no step of the chain, only a load beside
-/// it, and cost instructions.)
+/// it, and cost instructions. Cells that hold exact copies of their disks'
+/// states, two per 128-byte cell with a spill list and a 2-byte occupancy
+/// word per cell, so that a scan reads only cells, whose addresses follow
+/// from the cell coordinates: the same trajectories bit for bit, but 1.01x
+/// at N = 1e5, 0.95-1.0x at 2000 and 0.89x at 500 (`scripts/bench-ab`, 20
+/// rounds; 1.05x at 1e5 with 7-sigma cells, 12 rounds). The chain it
+/// removes, sentinel then disk, mostly starts in the last-level cache:
+/// cachegrind with a 4 MiB last level (this host's, `edmd-bench --latency`)
+/// counts 0.5 misses per event in the lists against 2.5 in the disks'
+/// records, while the copies' cells (26 MiB at 1e5) miss, and every state
+/// change is written twice. Branch `cell-copies`.)
 #[derive(Debug, Clone)]
 pub struct CellGrid {
     pub nx: usize,

@@ -38,7 +38,10 @@ use rand::rngs::Xoshiro256PlusPlus;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Config {
     /// Target cell width in sigma (the grid uses the nearest width >= this
-    /// that divides L; at least sqrt(5)/2 along xi).
+    /// that divides L; at least sqrt(5)/2 along xi). At N = 1e5, widths 6, 7
+    /// and 8 ran 0.985x, 0.988x and 0.89x of width 5 (`scripts/bench-ab`, 15
+    /// rounds): fewer crossings (9.9, 8.4, 7.4, 6.5 events per collision)
+    /// but more disks per scan.
     pub cell_width: f64,
     /// Rebase the clock after this many collisions per particle when no
     /// strain remap happens first. (Rebuilding more often than the remaps
@@ -87,7 +90,17 @@ pub const PREFETCH_DEEP_MIN_N: usize = 10_000;
 /// cells, read from the cells' sentinels (1.04x at 1e5 and 1.03 at 1e6, but
 /// 1.00 at 5e4, 0.99 at 2e4 and 0.95 at 2000, and tracking the runner-up
 /// costs every pop); and the cells into the second-level cache only, hint
-/// T1 (0.98x).
+/// T1 (0.98x). Also dropped (2026-12-15, `--prefetch-ab` at 1e5, 300
+/// chunks of 0.1, quartiles about +-0.05 on a noisy host): the sentinel of
+/// the cell a crossing enters (0.99x; `insert_at`'s load of it is the
+/// largest single stall at 1e5 in `perf`, about 9%, but it is needed a few
+/// instructions after its address is known); updating the lists after the
+/// crossing's scan instead of before, to give that prefetch time (0.95x:
+/// the list loads then no longer overlap the scan's); and, with the cells
+/// holding copies of their disks (see `cells`), the cells of the queue's
+/// guess of the next event, right in 77% of pops (0.95x, 0.97x without
+/// reading the cells' occupancy first): the guess's own records, which it
+/// must read to know the cells, are often still on their way.
 pub mod prefetch {
     /// The queue's hints: the records of the disks due next
     /// ([`super::super::queue::EventQueue::min_hinting`]).
