@@ -17,6 +17,7 @@ pub mod huge_pages;
 pub mod observables;
 pub mod params;
 pub mod prefetch;
+pub mod sigpipe;
 pub mod wide;
 
 pub use error::SimError;

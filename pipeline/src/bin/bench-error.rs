@@ -74,6 +74,7 @@ struct Group {
 }
 
 fn main() -> Result<()> {
+    sim::sigpipe::restore_default();
     let args = Args::parse();
     if let Some(n) = args.threads {
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;

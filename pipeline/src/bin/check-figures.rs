@@ -66,6 +66,7 @@ fn read(path: &Path) -> Result<String> {
 }
 
 fn main() -> Result<()> {
+    sim::sigpipe::restore_default();
     let args = Args::parse();
     let mut configs = plot::figure_configs(&args.figures_dir)?;
     if !args.figures.is_empty() {

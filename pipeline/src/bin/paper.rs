@@ -65,6 +65,7 @@ fn check(page: &std::path::Path) -> Result<()> {
 }
 
 fn main() -> Result<()> {
+    sim::sigpipe::restore_default();
     let a = Args::parse();
     if let Some(p) = &a.check {
         return check(p);

@@ -43,6 +43,7 @@ struct Args {
 }
 
 fn main() -> Result<()> {
+    sim::sigpipe::restore_default();
     let args = Args::parse();
     let mut figs: Vec<(String, PathBuf, PlotSpec)> = Vec::new();
     if args.figures.is_empty() {

@@ -58,6 +58,7 @@ struct Args {
 }
 
 fn main() -> Result<()> {
+    sim::sigpipe::restore_default();
     let args = Args::parse();
     let _profile_does_not_matter = args.profile;
     if let Some(path) = &args.config {

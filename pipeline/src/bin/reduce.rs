@@ -43,6 +43,7 @@ struct Meta<'a> {
 }
 
 fn main() -> Result<()> {
+    sim::sigpipe::restore_default();
     let args = Args::parse();
     init_threads(args.threads)?;
     let figs = Figures::load(&args.sel.figures_dir)?;

@@ -81,6 +81,7 @@ impl Progress for Bar {
 }
 
 fn main() -> Result<()> {
+    sim::sigpipe::restore_default();
     let args = Args::parse();
     init_threads(args.threads)?;
     let figs = Figures::load(&args.sel.figures_dir)?;

@@ -6,6 +6,7 @@ use pipeline::trajectory_io::{read_trajectory, trajectory_frame};
 use std::io::Write;
 
 fn main() -> Result<()> {
+    sim::sigpipe::restore_default();
     let path = std::env::args_os().nth(1).context("usage: traj-dump FILE.parquet")?;
     let (tr, id) = read_trajectory(path.as_ref())?;
     let mut out = std::io::stdout().lock();

@@ -77,6 +77,7 @@ fn spec(a: &Args, cpp: f64) -> RunSpec {
 }
 
 fn main() {
+    sim::sigpipe::restore_default();
     let a = match parse() {
         Ok(a) => a,
         Err(e) => {

@@ -371,6 +371,7 @@ fn fingerprint<Q: EventQueue>(sys: &System<Q>) -> u64 {
 }
 
 fn main() {
+    sim::sigpipe::restore_default();
     let a = match parse() {
         Ok(a) => a,
         Err(e) => {

@@ -22,6 +22,7 @@ fn report(name: &str, ok: bool, what: String, failures: &mut u32) {
 }
 
 fn main() {
+    sim::sigpipe::restore_default();
     let quick = std::env::args().any(|a| a == "--quick");
     let scale: f64 = if quick { 0.01 } else { 1.0 };
     let mut fails = 0;
