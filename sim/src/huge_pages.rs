@@ -9,8 +9,15 @@
 //! rounds); small systems (N = 2000: arrays of ~100 KiB) are below the
 //! threshold and unchanged. Results do not depend on where memory lives.
 //!
-//! Allocations of at least [`THRESHOLD`] bytes are aligned to 2 MiB and
-//! marked `MADV_HUGEPAGE` before they are first touched, so the kernel can
+//! Allocations of at least [`THRESHOLD`] bytes (1 MiB) are rounded up to
+//! whole huge pages, aligned to 2 MiB and marked `MADV_HUGEPAGE` before they
+//! are first touched, so that every one of them lies on huge pages (at most
+//! one page, 2 MiB, more per allocation). With the threshold at 4 MiB and
+//! no rounding, as before, at N = 5e4 no array got a huge page (the largest
+//! is 3.2 MiB) and at 1e5 the queue (3.7 MiB) and four more arrays did
+//! not; rounding from 1 MiB ran 1.06x faster at 5e4, 1.02x at 1e5 and the
+//! same at 2e4 (two systems in one process, run in turn, 60 rounds in each
+//! order; quartiles about +-0.08). The kernel can
 //! fault them in as huge pages (when `/sys/kernel/mm/transparent_hugepage/enabled`
 //! is `madvise` or `always`; with `never`, or off Linux, this is the system
 //! allocator). Everything else goes to the system allocator unchanged.
@@ -22,20 +29,21 @@ use std::alloc::{GlobalAlloc, Layout, System};
 /// Size of a transparent huge page on x86-64 and aarch64 (4 KiB base pages).
 pub const HUGE_PAGE: usize = 2 << 20;
 
-/// Allocations at least this large get huge pages: two of them, so that the
-/// alignment padding never wastes more than the gain is worth.
-pub const THRESHOLD: usize = 2 * HUGE_PAGE;
+/// Allocations at least this large get huge pages, their size rounded up
+/// to a whole number of them.
+pub const THRESHOLD: usize = HUGE_PAGE / 2;
 
 /// See the module doc.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct HugePageAlloc;
 
-/// The layout actually requested from the system allocator for `layout`.
+/// The layout actually requested from the system allocator for `layout`:
+/// for a large one, whole huge pages on a huge-page boundary.
 #[inline]
 fn backing(layout: Layout) -> Layout {
     if layout.size() >= THRESHOLD && layout.align() < HUGE_PAGE {
-        // size unchanged and a power-of-two alignment: always valid
-        Layout::from_size_align(layout.size(), HUGE_PAGE).unwrap_or(layout)
+        let whole = layout.size().checked_next_multiple_of(HUGE_PAGE);
+        whole.and_then(|size| Layout::from_size_align(size, HUGE_PAGE).ok()).unwrap_or(layout)
     } else {
         layout
     }
@@ -61,12 +69,13 @@ fn advise(ptr: *mut u8, size: usize) {
 
 // SAFETY: every method forwards to `System` with the layout `backing`
 // derives deterministically from the caller's layout, so each block is freed
-// or resized with the layout it was allocated with; `backing` keeps the size
-// and only raises the alignment, which satisfies the caller's layout too.
+// or resized with the layout it was allocated with; `backing` only raises
+// the size and the alignment, so the block satisfies the caller's layout too.
 unsafe impl GlobalAlloc for HugePageAlloc {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let ptr = unsafe { System.alloc(backing(layout)) };
-        advise(ptr, layout.size());
+        let backing = backing(layout);
+        let ptr = unsafe { System.alloc(backing) };
+        advise(ptr, backing.size());
         ptr
     }
 
@@ -109,6 +118,20 @@ unsafe impl GlobalAlloc for HugePageAlloc {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Large layouts become whole, aligned huge pages; small ones, and ones
+    /// whose rounding would overflow, stay as they are.
+    #[test]
+    fn large_blocks_take_whole_huge_pages() {
+        let l = |size, align| Layout::from_size_align(size, align).unwrap();
+        assert_eq!(backing(l(THRESHOLD - 1, 8)), l(THRESHOLD - 1, 8));
+        assert_eq!(backing(l(THRESHOLD, 8)), l(HUGE_PAGE, HUGE_PAGE));
+        assert_eq!(backing(l(HUGE_PAGE, 64)), l(HUGE_PAGE, HUGE_PAGE));
+        assert_eq!(backing(l(HUGE_PAGE + 1, 64)), l(2 * HUGE_PAGE, HUGE_PAGE));
+        assert_eq!(backing(l(3 * THRESHOLD + 5, 16)), l(2 * HUGE_PAGE, HUGE_PAGE));
+        let huge = l(isize::MAX as usize - 100, 8);
+        assert_eq!(backing(huge), huge);
+    }
 
     /// Small and large blocks through alloc, alloc_zeroed and realloc across
     /// the threshold: aligned as asked (large ones to 2 MiB), usable, and
