@@ -60,8 +60,10 @@
 //! ends with one JSON summary: per N the median over rounds of the cost per
 //! collision and of its growth from N = 500 within a round (sizes measured
 //! seconds apart, so the host's slow drift cancels), next to the growth of
-//! log N. `scripts/bench-ab` with a wrapper per size does the same for two
-//! sizes.
+//! log N; the growth of each round; and before each round the latency of a
+//! load in a 4 MiB and a 64 MiB array, which says how much of the shared
+//! last-level cache the host left to the run (`SCAN_PROBE_MIB`).
+//! `scripts/bench-ab` with a wrapper per size does the same for two sizes.
 
 use sim::SystemParams;
 use sim::edmd::queue::{CalendarQueue, EventQueue, TournamentTree};
@@ -275,9 +277,16 @@ fn median(mut v: Vec<f64>) -> f64 {
     if v.len() % 2 == 1 { v[m] } else { 0.5 * (v[m - 1] + v[m]) }
 }
 
+/// Array sizes (MiB) whose load latency `--scan` measures before each round:
+/// the shared last-level cache that this host leaves to one process varies
+/// from hour to hour (4 MiB: 45 ns at some times and 175 ns at others, as
+/// slow as 64 MiB), and with it the cost of large systems.
+const SCAN_PROBE_MIB: [usize; 2] = [4, 64];
+
 /// The `--scan` summary: per size, the median cost and the median growth
-/// from the first size within a round, against the growth of log N.
-fn scan_summary(sizes: &[usize], ns: &[Vec<f64>]) -> String {
+/// from the first size within a round, against the growth of log N; and per
+/// round the load latencies of [`SCAN_PROBE_MIB`] measured before it.
+fn scan_summary(sizes: &[usize], ns: &[Vec<f64>], probes: &[[f64; 2]]) -> String {
     let list = |f: &dyn Fn(usize) -> f64| {
         (0..sizes.len()).map(|k| format!("{:.3}", f(k))).collect::<Vec<_>>().join(",")
     };
@@ -285,8 +294,15 @@ fn scan_summary(sizes: &[usize], ns: &[Vec<f64>]) -> String {
     let growth = list(&|k| median(ns.iter().map(|r| r[k] / r[0]).collect()));
     let log_growth = list(&|k| (sizes[k] as f64).ln() / (sizes[0] as f64).ln());
     let sizes = sizes.iter().map(|n| n.to_string()).collect::<Vec<_>>().join(",");
+    let growth_by_round = ns
+        .iter()
+        .map(|r| format!("[{}]", r.iter().map(|c| format!("{:.3}", c / r[0])).collect::<Vec<_>>().join(",")))
+        .collect::<Vec<_>>()
+        .join(",");
+    let probes = probes.iter().map(|[a, b]| format!("[{a:.1},{b:.1}]")).collect::<Vec<_>>().join(",");
+    let [p4, p64] = SCAN_PROBE_MIB;
     format!(
-        "{{\"scan_rounds\":{},\"n\":[{sizes}],\"median_ns_per_collision\":[{median_ns}],\"median_growth_from_first\":[{growth}],\"log_n_growth_from_first\":[{log_growth}]}}",
+        "{{\"scan_rounds\":{},\"n\":[{sizes}],\"median_ns_per_collision\":[{median_ns}],\"median_growth_from_first\":[{growth}],\"log_n_growth_from_first\":[{log_growth}],\"growth_by_round\":[{growth_by_round}],\"load_ns_{p4}_{p64}_mib_by_round\":[{probes}]}}",
         ns.len()
     )
 }
@@ -294,9 +310,9 @@ fn scan_summary(sizes: &[usize], ns: &[Vec<f64>]) -> String {
 /// Time of one load that depends on the previous one, each at a random
 /// cache line of an array of `bytes` (a pointer chase around one random cycle,
 /// Sattolo's shuffle): the latency an event pays for each scattered record
-/// it needs, as the working set outgrows each cache level. Arrays of 4 MiB
+/// it needs, as the working set outgrows each cache level. Arrays of 1 MiB
 /// and more sit on huge pages, as the engine's do (`sim::huge_pages`).
-fn dependent_load_ns(bytes: usize, seed: u64) -> f64 {
+fn dependent_load_ns(bytes: usize, seed: u64, steps: usize) -> f64 {
     let lines = (bytes / 64).max(2);
     let mut next = vec![[0u64; 8]; lines];
     for (line, &to) in next.iter_mut().zip(&random_cycle(lines, seed)) {
@@ -306,7 +322,6 @@ fn dependent_load_ns(bytes: usize, seed: u64) -> f64 {
     for _ in 0..lines {
         k = next[k][0] as usize;
     }
-    let steps = 4_000_000;
     let start = Instant::now();
     for _ in 0..steps {
         k = next[k][0] as usize;
@@ -382,7 +397,7 @@ fn main() {
     if a.latency {
         // 256 KiB to 128 MiB in steps of 2 and 1.5
         for kib in (8..=16).flat_map(|p| [1usize << p, 3 << (p - 1)]).chain([1 << 17]) {
-            println!("{{\"latency_kib\":{kib},\"ns_per_load\":{:.1}}}", dependent_load_ns(kib << 10, a.seed));
+            println!("{{\"latency_kib\":{kib},\"ns_per_load\":{:.1}}}", dependent_load_ns(kib << 10, a.seed, 4_000_000));
         }
         return;
     }
@@ -399,7 +414,11 @@ fn main() {
     let sizes: Vec<usize> = if a.scan { vec![500, 1000, 2000, 5000, 10_000, 20_000, 50_000, 100_000] } else { vec![a.n] };
     let rounds = if a.scan { a.rounds } else { 1 };
     let mut ns = Vec::with_capacity(rounds);
+    let mut probes = Vec::with_capacity(rounds);
     for _ in 0..rounds {
+        if a.scan {
+            probes.push(SCAN_PROBE_MIB.map(|mib| dependent_load_ns(mib << 20, a.seed, 500_000)));
+        }
         let mut round = Vec::with_capacity(sizes.len());
         for &n in &sizes {
             // shorter runs for the scan: cost per collision, not statistics
@@ -422,7 +441,7 @@ fn main() {
         ns.push(round);
     }
     if a.scan {
-        println!("{}", scan_summary(&sizes, &ns));
+        println!("{}", scan_summary(&sizes, &ns, &probes));
     }
 }
 
@@ -463,9 +482,11 @@ mod tests {
     /// round twice as slow throughout gives the same growth.
     #[test]
     fn scan_growth_is_within_rounds() {
-        let s = scan_summary(&[100, 10_000], &[vec![1.0, 2.0], vec![2.0, 4.0], vec![1.0, 3.0]]);
+        let s = scan_summary(&[100, 10_000], &[vec![1.0, 2.0], vec![2.0, 4.0], vec![1.0, 3.0]], &[[40.0, 150.0]; 3]);
         assert!(s.contains("\"median_ns_per_collision\":[1.000,3.000]"), "{s}");
         assert!(s.contains("\"median_growth_from_first\":[1.000,2.000]"), "{s}");
         assert!(s.contains("\"log_n_growth_from_first\":[1.000,2.000]"), "{s}");
+        assert!(s.contains("\"growth_by_round\":[[1.000,2.000],[1.000,2.000],[1.000,3.000]]"), "{s}");
+        assert!(s.contains("\"load_ns_4_64_mib_by_round\":[[40.0,150.0],[40.0,150.0],[40.0,150.0]]"), "{s}");
     }
 }
