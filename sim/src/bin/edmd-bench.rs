@@ -38,13 +38,15 @@
 //! about 1 at 1e5, beyond the 1.3 us of N = 500). Above about 2e4 disks the
 //! working set also outgrows, with 4 KiB pages, the TLB's reach. This
 //! binary, like `simulate`, allocates through `sim::huge_pages`, which backs
-//! arrays of 4 MiB and more with 2 MiB transparent huge pages where Linux
+//! arrays of 1 MiB and more with 2 MiB transparent huge pages where Linux
 //! allows it (1.2x at N = 1e5 here, nothing changes at N = 2000, results are
 //! the same); `huge_pages_kib` in the JSON is the memory that got them.
 //! The event loop also prefetches the records of the disks whose events come
 //! next (`EventQueue::min_hinting`: 1.09x at N = 1e5) and, from 1e4 disks on,
 //! the queue slots and cells that an event will need (1.10x more at 1e5; see
-//! `sim::edmd::prefetch`), and the queue's nodes are 16 bytes (1.06x at
+//! `sim::edmd::prefetch`), and from 1e5 disks on a pipeline that prefetches
+//! the cells and their first disks for events several events ahead (1.13-1.15x
+//! more at 1e5, 1.25x at 2e5); the queue's nodes are 16 bytes (1.06x at
 //! 1e5). `--prefetch-ab A,B` times two choices of those prefetches (bits of
 //! `sim::edmd::prefetch`) on one system, in turn, in chunks of `--chunk`
 //! collisions per particle, `--rounds` pairs of chunks: both see the same
@@ -55,7 +57,10 @@
 //! per collision stay flat: events are taken in time order, so each belongs
 //! to a disk at a random place in memory. A replay that prefetched the data
 //! of the exact future events (the event disk's records and the queue lines)
-//! gained at most about 1.2x, so more prefetching cannot close that gap.
+//! gained at most about 1.2x; one that prefetched, two events ahead, every
+//! line an event reads, the cells and the neighbours found in them too,
+//! gained 1.5-1.8x at 1e5 (the cells and neighbours alone 1.36-1.45x), which
+//! is what the pipeline goes after (`sim::edmd::PIPELINE_MIN_N`).
 //! `--scan` measures N = 500 ... 1e5 in turn, `--rounds R` times over, and
 //! ends with one JSON summary: per N the median over rounds of the cost per
 //! collision and of its growth from N = 500 within a round (sizes measured

@@ -77,9 +77,27 @@ pub const RAPID_DT: f64 = 1e-6;
 /// 1.00 at 1e4, 1.05 at 2e4; `edmd-bench --prefetch-ab 1,31`).
 pub const PREFETCH_DEEP_MIN_N: usize = 10_000;
 
+/// From this N on, the event loop also runs [`prefetch::PIPELINE`]. It
+/// hides the largest stall left at large N, the neighbours' records that a
+/// scan finds through the cells: a replay that prefetched, two events
+/// ahead, every line an event reads (known from a first run) ran 1.5-1.8x
+/// faster at 1e5, the cell lists and neighbours alone 1.36-1.45x, the event
+/// disk's records alone and the queue's nodes alone nothing
+/// (branch `oracle`). The pipeline costs about 60 ns per event, so it pays
+/// only where nearly every such load goes to memory: against all the other
+/// prefetches, 1.13x and 1.15x at N = 1e5 and 1.25x at 2e5, but 0.96x at
+/// 5e4, 0.87x at 2e4 and 0.80x at 1e4 (`edmd-bench --prefetch-ab 31,63`,
+/// 200-300 chunks; on 2026-12-15, when the host left this process little
+/// of its last-level cache). Its stages for collisions (the 3x3 blocks)
+/// add 1.04x of that at 1e5; also prefetching, at its middle stage, the
+/// disk's neighbours in its cell list or in the queue's list measured 1.00x
+/// and 1.01x, and were dropped.
+pub const PIPELINE_MIN_N: usize = 100_000;
+
 /// The event loop's software prefetches, as bits (see
-/// [`System::set_prefetch`]); each only hides memory latency. Measured at
-/// N = 1e5 with `edmd-bench --n 100000 --warmup 2 --prefetch-ab A,B --rounds 500
+/// [`System::set_prefetch`]); each only hides memory latency. The pipeline
+/// ([`PIPELINE`](prefetch::PIPELINE), from [`PIPELINE_MIN_N`]) is measured
+/// there; the others at N = 1e5 with `edmd-bench --n 100000 --warmup 2 --prefetch-ab A,B --rounds 500
 /// --chunk 0.1` (one system run in turn with both choices; median of 500
 /// paired chunks, about +-0.005; the same choice twice gave 0.996):
 /// the hints 1.09x over none; all 1.10x over the hints alone (the queue slot
@@ -113,12 +131,25 @@ pub mod prefetch {
     pub const COLLISION_STENCILS: u8 = 8;
     /// A crossing prefetches the queue slot it will be rescheduled into.
     pub const QUEUE_SLOT: u8 = 16;
-    pub const ALL: u8 = 31;
+    /// A pipeline over disks whose events come several events later
+    /// ([`super::super::queue::EventQueue::hinted_ahead`]): the queue hints
+    /// their records; one pop later the sentinels of the cells their events
+    /// will scan are prefetched; one pop later still, the first disk of
+    /// each of those cells ([`super::System::pipeline_step`]).
+    pub const PIPELINE: u8 = 32;
+    pub const ALL: u8 = 63;
 
-    /// The choice for N disks: all from [`super::PREFETCH_DEEP_MIN_N`] on,
-    /// the hints only below.
+    /// The choice for N disks: the hints only below
+    /// [`super::PREFETCH_DEEP_MIN_N`], all but the pipeline below
+    /// [`super::PIPELINE_MIN_N`], all from there.
     pub fn default_for(n: usize) -> u8 {
-        if n >= super::PREFETCH_DEEP_MIN_N { ALL } else { HINTS }
+        if n >= super::PIPELINE_MIN_N {
+            ALL
+        } else if n >= super::PREFETCH_DEEP_MIN_N {
+            ALL & !PIPELINE
+        } else {
+            HINTS
+        }
     }
 }
 
@@ -214,6 +245,11 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     virial: [f64; 3],
     /// Which software prefetches the loop issues ([`prefetch`] bits).
     prefetch: u8,
+    /// [`prefetch::PIPELINE`]: the disk hinted ahead at the last pop, and
+    /// the cells whose sentinels were prefetched at the last pop (`staged_len`).
+    ahead: [usize; 2],
+    staged: [u32; 18],
+    staged_len: usize,
     /// Side of each pending exit: +1 upper wall, -1 lower wall.
     exit_side: Vec<[i8; 2]>,
     burst: Vec<Burst>,
@@ -294,6 +330,9 @@ impl<Q: EventQueue> System<Q> {
             max_overlap: 0.0,
             virial: [0.0; 3],
             prefetch: 0, // set below, with the queue's part
+            ahead: [usize::MAX; 2],
+            staged: [0; 18],
+            staged_len: 0,
             exit_side: vec![[1; 2]; n],
             burst: vec![Burst { last: f64::NEG_INFINITY, start: 0.0, count: 0 }; n],
             collisions_at_rebuild: 0,
@@ -367,6 +406,8 @@ impl<Q: EventQueue> System<Q> {
     pub fn set_prefetch(&mut self, bits: u8) {
         self.prefetch = bits & prefetch::ALL;
         self.queue.set_lookahead(self.prefetch & prefetch::HINTS_AHEAD != 0);
+        self.queue.set_walk_ahead(self.prefetch & prefetch::PIPELINE != 0);
+        (self.ahead, self.staged_len) = ([usize::MAX; 2], 0);
     }
 
     pub fn cells(&self) -> (usize, usize) {
@@ -530,11 +571,81 @@ impl<Q: EventQueue> System<Q> {
             return self.queue.min();
         }
         let (body, partner, grid) = (&self.body, &self.partner, &self.grid);
-        self.queue.min_hinting(|k| {
+        let next = self.queue.min_hinting(|k| {
             crate::prefetch::prefetch(body, k);
             crate::prefetch::prefetch(partner, k);
             grid.prefetch(k);
-        })
+        });
+        if self.prefetch & prefetch::PIPELINE != 0 {
+            self.pipeline_step();
+        }
+        next
+    }
+
+    /// One step of [`prefetch::PIPELINE`]: the first disks of the cells
+    /// staged at the last pop (their sentinels have arrived since), then the
+    /// sentinels of the cells of the disks hinted ahead at the last pop
+    /// (their records have arrived since).
+    #[inline(always)]
+    fn pipeline_step(&mut self) {
+        let g = &self.grid;
+        let n = self.body.len();
+        for &c in &self.staged[..self.staged_len] {
+            let first = g.head(c as usize) as usize;
+            // an empty cell's head is its sentinel: hint disk 0 instead, which
+            // is cached, rather than an address beyond the arrays
+            let first = select(first < n, first, 0);
+            crate::prefetch::prefetch(&self.body, first);
+            g.prefetch(first);
+        }
+        self.staged_len = 0;
+        let ahead = self.ahead;
+        self.ahead = self.queue.hinted_ahead();
+        for k in ahead {
+            if k < self.body.len() {
+                self.stage_cells(k);
+            }
+        }
+    }
+
+    /// Prefetches the sentinels of the cells that disk k's pending event
+    /// will scan, and stages them for [`System::pipeline_step`]: the 3x3
+    /// block for a collision; for a crossing, the cell it enters and the
+    /// three beyond.
+    #[inline(always)]
+    fn stage_cells(&mut self, k: usize) {
+        let b = self.body[k];
+        let (cx, cy) = self.grid.coords_of(k);
+        let eta_first = b.exit[1] < b.exit[0];
+        let at = self.staged_len;
+        if b.coll_t <= select(eta_first, b.exit[1], b.exit[0]) {
+            let cells = self.stencil(k);
+            for (s, c) in self.staged[at..].iter_mut().zip(cells) {
+                *s = c as u32;
+                self.grid.prefetch_cell(c);
+            }
+            self.staged_len += 9;
+            return;
+        }
+        let g = &self.grid;
+        let axis = eta_first as usize;
+        let up = self.exit_side[k][axis] > 0;
+        let (c, n) = if eta_first { (cy, g.ny) } else { (cx, g.nx) };
+        let step = |c: usize| select(up, select(c + 1 == n, 0, c + 1), select(c == 0, n - 1, c.wrapping_sub(1)));
+        let moved = step(c);
+        let beyond = step(moved);
+        let cells = if eta_first {
+            let cols = CellGrid::around(cx, g.nx);
+            [moved * g.nx + cx, beyond * g.nx + cols[0], beyond * g.nx + cols[1], beyond * g.nx + cols[2]]
+        } else {
+            let rows = CellGrid::around(cy, g.ny);
+            [cy * g.nx + moved, rows[0] * g.nx + beyond, rows[1] * g.nx + beyond, rows[2] * g.nx + beyond]
+        };
+        for (s, c) in self.staged[at..].iter_mut().zip(cells) {
+            *s = c as u32;
+            g.prefetch_cell(c);
+        }
+        self.staged_len += 4;
     }
 
     /// Processes the queue's earliest event (i, t) from [`System::next_event`]
@@ -1159,7 +1270,8 @@ mod tests {
             s
         };
         assert_eq!(System::new(&params, 5).unwrap().prefetch(), prefetch::HINTS);
-        assert_eq!(prefetch::default_for(PREFETCH_DEEP_MIN_N), prefetch::ALL);
+        assert_eq!(prefetch::default_for(PREFETCH_DEEP_MIN_N), prefetch::ALL & !prefetch::PIPELINE);
+        assert_eq!(prefetch::default_for(PIPELINE_MIN_N), prefetch::ALL);
         let mut runs = [new(0), new(prefetch::HINTS), new(prefetch::ALL), new(0)];
         let bits = |s: &System| s.state().iter().flat_map(|q| [q.0, q.1, q.2, q.3]).map(f64::to_bits).collect::<Vec<_>>();
         for round in 0..5u8 {

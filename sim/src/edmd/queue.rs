@@ -32,6 +32,18 @@ pub trait EventQueue {
     fn prefetch_for(&self, t: f64) {
         let _ = t;
     }
+    /// After [`EventQueue::min_hinting`] with [`EventQueue::set_walk_ahead`]:
+    /// particles whose events come several events later and that it has
+    /// just hinted (usize::MAX for none). A guess for prefetching only.
+    #[inline(always)]
+    fn hinted_ahead(&self) -> [usize; 2] {
+        [usize::MAX; 2]
+    }
+    /// Walk and hint the lists of buckets a few days ahead
+    /// ([`EventQueue::hinted_ahead`]), if the queue can.
+    fn set_walk_ahead(&mut self, on: bool) {
+        let _ = on;
+    }
     /// Hint further ahead in [`EventQueue::min_hinting`] (if the queue can).
     fn set_lookahead(&mut self, on: bool) {
         let _ = on;
@@ -40,6 +52,7 @@ pub trait EventQueue {
     /// `edmd-bench`).
     fn bytes(&self) -> usize;
 }
+
 
 /// Mean number of due events per calendar bucket (bucket width = this / event rate).
 pub const BUCKET_EVENTS: f64 = 2.0;
@@ -73,7 +86,24 @@ pub struct CalendarQueue {
     finite: usize,
     /// Hint the second entry of the next bucket too.
     lookahead: bool,
+    /// [`EventQueue::set_walk_ahead`]: two walks over the lists of the
+    /// buckets [`WALK_AHEAD_DAYS`] and one more day ahead of the current one,
+    /// one for the even and one for the odd day, one entry per pop each
+    /// (the node of the entry reached at one pop is prefetched then and read
+    /// at the next); `ahead` holds the entries reached at the last pop.
+    walk_ahead: bool,
+    walk_day: [i64; 2],
+    walk: [usize; 2],
+    ahead: [usize; 2],
 }
+
+/// How far ahead, in calendar days (about two events each), the walks of
+/// [`EventQueue::set_walk_ahead`] run: far enough that the prefetching
+/// stages built on them finish before the events come (3 and 5 measured
+/// the same at N = 1e5, 2 less). With one walk instead of two, 60% of the
+/// events had been through the whole pipeline, and it gained 1.08-1.10x
+/// at 1e5 instead of 1.12-1.14x.
+const WALK_AHEAD_DAYS: i64 = 3;
 
 impl CalendarQueue {
     /// Sentinel of the list of particles with no finite time.
@@ -143,7 +173,13 @@ impl EventQueue for CalendarQueue {
         // measured 0.98x, 0.93x and 1.00x at N = 1e5
         let nb = (2 * n).next_power_of_two().max(16);
         let unqueued = Node { time: f64::INFINITY, next: 0, prev: 0 };
-        let mut q = Self { node: vec![unqueued; n + nb + 1], n, mask: nb - 1, inv_width: 1.0, cur: 0, finite: 0, lookahead: false };
+        let mut q = Self { node: vec![unqueued; n + nb + 1], n, mask: nb - 1, inv_width: 1.0, cur: 0, finite: 0,
+            lookahead: false,
+            walk_ahead: false,
+            walk_day: [i64::MIN; 2],
+            walk: [usize::MAX; 2],
+            ahead: [usize::MAX; 2],
+        };
         q.clear();
         for i in 0..n {
             let s = q.never();
@@ -195,6 +231,16 @@ impl EventQueue for CalendarQueue {
         self.lookahead = on;
     }
 
+    fn set_walk_ahead(&mut self, on: bool) {
+        self.walk_ahead = on;
+        (self.walk_day, self.walk, self.ahead) = ([i64::MIN; 2], [usize::MAX; 2], [usize::MAX; 2]);
+    }
+
+    #[inline(always)]
+    fn hinted_ahead(&self) -> [usize; 2] {
+        self.ahead
+    }
+
     /// The sentinel of the bucket for `t` (the list that `set` links into).
     #[inline(always)]
     fn prefetch_for(&self, t: f64) {
@@ -240,6 +286,26 @@ impl EventQueue for CalendarQueue {
             }
             if best != s {
                 let next = self.node[self.n + (((self.cur + 1) as usize) & self.mask)].next as usize;
+                // one more entry of each bucket walked ahead: its
+                // node was prefetched at the last pop
+                for j in 0..2 * self.walk_ahead as usize {
+                    let first = self.cur + WALK_AHEAD_DAYS;
+                    let target = first + ((first & 1) != j as i64) as i64;
+                    let w = if self.walk_day[j] != target {
+                        self.walk_day[j] = target;
+                        self.node[self.n + ((target as usize) & self.mask)].next as usize
+                    } else if self.walk[j] < self.n {
+                        self.node[self.walk[j]].next as usize
+                    } else {
+                        self.walk[j]
+                    };
+                    self.walk[j] = w;
+                    self.ahead[j] = select(w < self.n, w, usize::MAX);
+                    if w < self.n {
+                        crate::prefetch::prefetch(&self.node, w);
+                        hint(w);
+                    }
+                }
                 if next < self.n {
                     crate::prefetch::prefetch(&self.node, next);
                     hint(next);
@@ -371,6 +437,51 @@ mod tests {
         let foreseen = exercise::<CalendarQueue>();
         // the hints are worth their cost only if they often name the next event
         assert!(foreseen > 0.5, "next event hinted at {foreseen:.3} of the pops");
+    }
+
+    /// The walks ahead ([`EventQueue::set_walk_ahead`]) change no pop, name
+    /// only queued particles whose events are still to come, most of them
+    /// due 3 or 4 days on, and reach most events some pops before they come:
+    /// what the engine's pipeline needs to be worth its cost.
+    #[test]
+    fn walks_ahead_name_events_several_pops_early() {
+        let n = 2000;
+        let mut rnd = crate::edmd::test_uniform(99u64);
+        // about the engine's regime: ~2 due entries per bucket, times spread
+        // over a horizon of many buckets
+        let mut times: Vec<f64> = (0..n).map(|_| rnd() * n as f64).collect();
+        let mut q = CalendarQueue::with_capacity(n);
+        q.rebuild(&times, 0.0, 1.0);
+        let mut plain = q.clone();
+        q.set_walk_ahead(true);
+        let (steps, mut in_window, mut named, mut early) = (20_000, 0usize, 0usize, 0usize);
+        let mut recent: Vec<[usize; 2]> = Vec::new();
+        for _ in 0..steps {
+            let (i, t) = q.min_hinting(|_| {});
+            assert_eq!(plain.min(), (i, t));
+            // named at least two pops before: in time for the pipeline's stages
+            early += recent.iter().rev().skip(1).any(|a| a.contains(&i)) as usize;
+            for k in q.hinted_ahead() {
+                if k != usize::MAX {
+                    assert!(k < n && times[k] >= t);
+                    named += 1;
+                    in_window += matches!(q.key(times[k]) - q.cur, 3 | 4) as usize;
+                }
+            }
+            recent.push(q.hinted_ahead());
+            if recent.len() > 32 {
+                recent.remove(0);
+            }
+            let nt = t + rnd() * 2.0 * n as f64;
+            times[i] = nt;
+            q.set(i, nt);
+            plain.set(i, nt);
+        }
+        let (in_window, early) = (in_window as f64 / named as f64, early as f64 / steps as f64);
+        assert!(named > steps / 2, "{named} entries named in {steps} pops");
+        eprintln!("walks ahead: {named} named in {steps} pops, {in_window:.3} due 3 or 4 days on, {early:.3} of pops named early");
+        assert!(in_window > 0.9, "{in_window:.3} of the named entries due 3 or 4 days on");
+        assert!(early > 0.5, "{early:.3} of the pops named two or more pops before");
     }
 
     #[test]
