@@ -7,6 +7,8 @@
 //! least 4 cells per side keep the periodic image of every stencil pair
 //! unique (see `geometry::ShearFrame::relative`).
 
+use super::collision::select;
+
 /// Smallest cell width along xi for |gamma| <= 1/2.
 pub const MIN_CELL_XI: f64 = 1.118_033_988_749_895;
 
@@ -185,6 +187,25 @@ impl CellGrid {
             (m - n as isize) as usize
         } else {
             m as usize
+        }
+    }
+
+    /// The column or row after `k` (`up`) or before it, with periodic wrap,
+    /// without a branch (which way a disk leaves is a coin toss).
+    #[inline(always)]
+    pub fn step(k: usize, n: usize, up: bool) -> usize {
+        select(up, select(k + 1 == n, 0, k + 1), select(k == 0, n - 1, k.wrapping_sub(1)))
+    }
+
+    /// The three cells that a disk crossing along `axis` (0: xi, 1: eta)
+    /// into the cell at (cx, cy) newly has in its 3x3 block: those of the
+    /// column (axis 0) or row (axis 1) `beyond`.
+    #[inline(always)]
+    pub fn beyond(&self, axis: usize, (cx, cy): (usize, usize), beyond: usize) -> [usize; 3] {
+        if axis == 0 {
+            Self::around(cy, self.ny).map(|row| row * self.nx + beyond)
+        } else {
+            Self::around(cx, self.nx).map(|col| beyond * self.nx + col)
         }
     }
 

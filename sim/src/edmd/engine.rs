@@ -245,7 +245,7 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     virial: [f64; 3],
     /// Which software prefetches the loop issues ([`prefetch`] bits).
     prefetch: u8,
-    /// [`prefetch::PIPELINE`]: the disk hinted ahead at the last pop, and
+    /// [`prefetch::PIPELINE`]: the disks hinted ahead at the last pop, and
     /// the cells whose sentinels were prefetched at the last pop (`staged_len`).
     ahead: [usize; 2],
     staged: [u32; 18],
@@ -631,16 +631,10 @@ impl<Q: EventQueue> System<Q> {
         let axis = eta_first as usize;
         let up = self.exit_side[k][axis] > 0;
         let (c, n) = if eta_first { (cy, g.ny) } else { (cx, g.nx) };
-        let step = |c: usize| select(up, select(c + 1 == n, 0, c + 1), select(c == 0, n - 1, c.wrapping_sub(1)));
-        let moved = step(c);
-        let beyond = step(moved);
-        let cells = if eta_first {
-            let cols = CellGrid::around(cx, g.nx);
-            [moved * g.nx + cx, beyond * g.nx + cols[0], beyond * g.nx + cols[1], beyond * g.nx + cols[2]]
-        } else {
-            let rows = CellGrid::around(cy, g.ny);
-            [cy * g.nx + moved, rows[0] * g.nx + beyond, rows[1] * g.nx + beyond, rows[2] * g.nx + beyond]
-        };
+        let moved = CellGrid::step(c, n, up);
+        let entered = if eta_first { (cx, moved) } else { (moved, cy) };
+        let [b0, b1, b2] = g.beyond(axis, entered, CellGrid::step(moved, n, up));
+        let cells = [g.index(entered.0, entered.1), b0, b1, b2];
         for (s, c) in self.staged[at..].iter_mut().zip(cells) {
             *s = c as u32;
             g.prefetch_cell(c);
@@ -965,10 +959,8 @@ impl<Q: EventQueue> System<Q> {
         let up = side > 0;
         let wraps_up = up & (c + 1 == n);
         let wraps_down = !up & (c == 0);
-        let moved = select(up, select(wraps_up, 0, c + 1), select(wraps_down, n - 1, c.wrapping_sub(1)));
+        let moved = CellGrid::step(c, n, up);
         let shift = select(wraps_up, -l, select(wraps_down, l, 0.0));
-        // the cell column or row beyond the new one, on the same side
-        let beyond = select(up, select(moved + 1 == n, 0, moved + 1), select(moved == 0, n - 1, moved.wrapping_sub(1)));
         let (cx, cy) = if AXIS == 0 {
             q.xi += shift;
             (moved, cy)
@@ -976,11 +968,8 @@ impl<Q: EventQueue> System<Q> {
             q.eta += shift;
             (cx, moved)
         };
-        let new_cells = if AXIS == 0 {
-            CellGrid::around(cy, ny).map(|row| row * nx + beyond)
-        } else {
-            CellGrid::around(cx, nx).map(|col| beyond * nx + col)
-        };
+        // the cell column or row beyond the new one, on the same side
+        let new_cells = self.grid.beyond(AXIS, (cx, cy), CellGrid::step(moved, n, up));
         if self.prefetch & prefetch::CROSSING_CELLS != 0 {
             for c in new_cells {
                 self.grid.prefetch_cell(c);

@@ -53,7 +53,6 @@ pub trait EventQueue {
     fn bytes(&self) -> usize;
 }
 
-
 /// Mean number of due events per calendar bucket (bucket width = this / event rate).
 pub const BUCKET_EVENTS: f64 = 2.0;
 
@@ -173,7 +172,13 @@ impl EventQueue for CalendarQueue {
         // measured 0.98x, 0.93x and 1.00x at N = 1e5
         let nb = (2 * n).next_power_of_two().max(16);
         let unqueued = Node { time: f64::INFINITY, next: 0, prev: 0 };
-        let mut q = Self { node: vec![unqueued; n + nb + 1], n, mask: nb - 1, inv_width: 1.0, cur: 0, finite: 0,
+        let mut q = Self {
+            node: vec![unqueued; n + nb + 1],
+            n,
+            mask: nb - 1,
+            inv_width: 1.0,
+            cur: 0,
+            finite: 0,
             lookahead: false,
             walk_ahead: false,
             walk_day: [i64::MIN; 2],
