@@ -88,7 +88,11 @@ pub const PREFETCH_DEEP_MIN_N: usize = 10_000;
 /// prefetches, 1.13x and 1.15x at N = 1e5 and 1.25x at 2e5, but 0.96x at
 /// 5e4, 0.87x at 2e4 and 0.80x at 1e4 (`edmd-bench --prefetch-ab 31,63`,
 /// 200-300 chunks; on 2026-12-15, when the host left this process little
-/// of its last-level cache). Its stages for collisions (the 3x3 blocks)
+/// of its last-level cache: loads in a 4 MiB array took 160-190 ns). When
+/// it left the usual share (4 MiB: 35-45 ns) the pipeline gained 1.01-1.05x
+/// at 1e5, 1.23x at 5e5, and the replay 1.16x (cell lists and neighbours
+/// alone 1.05x) at 1e5: what is left there is mostly the replay's own
+/// cost, about 600 ns per collision. Its stages for collisions (the 3x3 blocks)
 /// add 1.04x of that at 1e5; also prefetching, at its middle stage, the
 /// disk's neighbours in its cell list or in the queue's list measured 1.00x
 /// and 1.01x, and were dropped.
