@@ -606,7 +606,7 @@ impl<Q: EventQueue> System<Q> {
         let ahead = self.ahead;
         self.ahead = self.queue.hinted_ahead();
         for k in ahead {
-            if k < self.body.len() {
+            if k < n {
                 self.stage_cells(k);
             }
         }

@@ -89,11 +89,11 @@ pub struct CalendarQueue {
     /// buckets [`WALK_AHEAD_DAYS`] and one more day ahead of the current one,
     /// one for the even and one for the odd day, one entry per pop each
     /// (the node of the entry reached at one pop is prefetched then and read
-    /// at the next); `ahead` holds the entries reached at the last pop.
+    /// at the next); `walk` holds the entries reached at the last pop (or
+    /// the sentinel that ended a walk).
     walk_ahead: bool,
     walk_day: [i64; 2],
     walk: [usize; 2],
-    ahead: [usize; 2],
 }
 
 /// How far ahead, in calendar days (about two events each), the walks of
@@ -183,7 +183,6 @@ impl EventQueue for CalendarQueue {
             walk_ahead: false,
             walk_day: [i64::MIN; 2],
             walk: [usize::MAX; 2],
-            ahead: [usize::MAX; 2],
         };
         q.clear();
         for i in 0..n {
@@ -238,12 +237,12 @@ impl EventQueue for CalendarQueue {
 
     fn set_walk_ahead(&mut self, on: bool) {
         self.walk_ahead = on;
-        (self.walk_day, self.walk, self.ahead) = ([i64::MIN; 2], [usize::MAX; 2], [usize::MAX; 2]);
+        (self.walk_day, self.walk) = ([i64::MIN; 2], [usize::MAX; 2]);
     }
 
     #[inline(always)]
     fn hinted_ahead(&self) -> [usize; 2] {
-        self.ahead
+        self.walk.map(|w| select(w < self.n, w, usize::MAX))
     }
 
     /// The sentinel of the bucket for `t` (the list that `set` links into).
@@ -305,7 +304,6 @@ impl EventQueue for CalendarQueue {
                         self.walk[j]
                     };
                     self.walk[j] = w;
-                    self.ahead[j] = select(w < self.n, w, usize::MAX);
                     if w < self.n {
                         crate::prefetch::prefetch(&self.node, w);
                         hint(w);
