@@ -12,22 +12,36 @@ use super::collision::select;
 /// Smallest cell width along xi for |gamma| <= 1/2.
 pub const MIN_CELL_XI: f64 = 1.118_033_988_749_895;
 
-/// A disk's place in its cell's list, with the cell's column and row, in one
-/// 16-byte record (one cache line touched per list update). (8-byte links
-/// with the columns and rows in an array apart saved 1.9 MiB at N = 1e5 and
-/// measured 0.998x there.)
+/// A disk's place in its cell's list, with the cell's column and row and
+/// the disk's own data (`item`, its state in the event loop), in one cache
+/// line: a scan that walks a list reads each disk's link and state from the
+/// same line. (Before, links were 16-byte records apart from the states, so
+/// every disk met cost two lines. 8-byte links with the columns and rows in
+/// an array apart saved 1.9 MiB at N = 1e5 and measured 0.998x there.)
 #[derive(Debug, Clone, Copy)]
-struct Link {
+#[repr(C, align(64))]
+struct Slot<P> {
     next: u32,
     prev: u32,
     cx: u32,
     cy: u32,
+    item: P,
+}
+
+/// A cell's sentinel: the two links only, at the same offsets as in [`Slot`].
+#[derive(Debug, Clone, Copy)]
+#[repr(C)]
+struct Sentinel {
+    next: u32,
+    prev: u32,
 }
 
 /// Cell lists: each cell is a circular doubly linked list through its own
-/// sentinel record (`link[n + c]` for cell c), so that inserting and removing
-/// never test for an end of list (such tests are mispredicted half the time
-/// in a dilute gas, where a cell holds 0 or 1 disk). (Cells as small arrays,
+/// sentinel (list index `n + c` for cell c; indices below n are disks), so
+/// that inserting and removing never test for an end of list (such tests
+/// are mispredicted half the time in a dilute gas, where a cell holds 0 or
+/// 1 disk). The lists own each disk's `item` (`P`), which sits in the same
+/// cache line as its links. (Cells as small arrays,
 /// a 16-byte record with the count and the first 3 disks and a spill list
 /// for more, gave the same trajectories but 0.97x at N = 1e5 and 0.93x at
 /// 2000: a scan reads the sentinel, then the links and records of its disks
@@ -44,19 +58,20 @@ struct Link {
 /// records, while the copies' cells (26 MiB at 1e5) miss, and every state
 /// change is written twice. Branch `cell-copies`.)
 #[derive(Debug, Clone)]
-pub struct CellGrid {
+pub struct CellGrid<P> {
     pub nx: usize,
     pub ny: usize,
     pub wx: f64,
     pub wy: f64,
-    n: usize,
-    link: Vec<Link>,
+    slot: Vec<Slot<P>>,
+    sentinel: Vec<Sentinel>,
 }
 
-impl CellGrid {
-    /// Grid of cells about `target` wide (never fewer than 4 per side).
-    /// Returns None when the box is too small for that.
-    pub fn new(l: f64, target: f64, n: usize) -> Option<Self> {
+impl<P: Copy> CellGrid<P> {
+    /// Grid of cells about `target` wide (never fewer than 4 per side) for
+    /// n disks, each holding `fill` until set. Returns None when the box is
+    /// too small for that.
+    pub fn new(l: f64, target: f64, n: usize, fill: P) -> Option<Self> {
         let nx = (l / target.max(MIN_CELL_XI)).floor() as usize;
         let ny = (l / target.max(1.0)).floor() as usize;
         let nx = nx.max(4);
@@ -64,10 +79,48 @@ impl CellGrid {
         if l / (nx as f64) < MIN_CELL_XI * (1.0 + 1e-12) || l / (ny as f64) < 1.0 + 1e-12 {
             return None;
         }
-        let unlinked = Link { next: 0, prev: 0, cx: 0, cy: 0 };
-        let mut g = Self { nx, ny, wx: l / nx as f64, wy: l / ny as f64, n, link: vec![unlinked; n + nx * ny] };
+        let unlinked = Slot { next: 0, prev: 0, cx: 0, cy: 0, item: fill };
+        let mut g = Self {
+            nx,
+            ny,
+            wx: l / nx as f64,
+            wy: l / ny as f64,
+            slot: vec![unlinked; n],
+            sentinel: vec![Sentinel { next: 0, prev: 0 }; nx * ny],
+        };
         g.clear();
         Some(g)
+    }
+
+    /// Number of disks.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.slot.len()
+    }
+
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.slot.is_empty()
+    }
+
+    /// Disk i's item.
+    #[inline(always)]
+    pub fn item(&self, i: usize) -> &P {
+        &self.slot[i].item
+    }
+
+    #[inline(always)]
+    pub fn item_mut(&mut self, i: usize) -> &mut P {
+        &mut self.slot[i].item
+    }
+
+    /// Every disk's item, in index order.
+    pub fn items(&self) -> impl ExactSizeIterator<Item = &P> + '_ {
+        self.slot.iter().map(|s| &s.item)
+    }
+
+    pub fn items_mut(&mut self) -> impl ExactSizeIterator<Item = &mut P> + '_ {
+        self.slot.iter_mut().map(|s| &mut s.item)
     }
 
     #[inline]
@@ -89,40 +142,68 @@ impl CellGrid {
 
     #[inline]
     pub fn cell_of(&self, i: usize) -> usize {
-        let k = &self.link[i];
+        let k = &self.slot[i];
         k.cy as usize * self.nx + k.cx as usize
     }
 
     /// Column and row of particle i's cell.
     #[inline]
     pub fn coords_of(&self, i: usize) -> (usize, usize) {
-        let k = &self.link[i];
+        let k = &self.slot[i];
         (k.cx as usize, k.cy as usize)
     }
 
-    /// Prefetches particle i's list record (see [`crate::prefetch`]).
+    /// Prefetches disk i's line: its links and item (see [`crate::prefetch`]).
     #[inline(always)]
     pub fn prefetch(&self, i: usize) {
-        crate::prefetch::prefetch(&self.link, i);
+        crate::prefetch::prefetch(&self.slot, i);
     }
 
     /// Prefetches cell c's sentinel (its list's first link).
     #[inline(always)]
     pub fn prefetch_cell(&self, c: usize) {
-        crate::prefetch::prefetch(&self.link, self.n + c);
+        crate::prefetch::prefetch(&self.sentinel, c);
     }
 
-    /// Bytes of the list records (particles' and sentinels').
+    /// Bytes of the disks' lines and the sentinels.
     pub fn bytes(&self) -> usize {
-        std::mem::size_of_val(self.link.as_slice())
+        std::mem::size_of_val(self.slot.as_slice()) + std::mem::size_of_val(self.sentinel.as_slice())
     }
 
     /// Empties every cell. Particles must all be inserted again before use.
     pub fn clear(&mut self) {
-        let n = self.n;
-        for (s, k) in self.link.iter_mut().enumerate().skip(n) {
-            *k = Link { next: s as u32, prev: s as u32, cx: 0, cy: 0 };
+        let n = self.slot.len() as u32;
+        for (c, k) in self.sentinel.iter_mut().enumerate() {
+            let s = n + c as u32;
+            *k = Sentinel { next: s, prev: s };
         }
+    }
+
+    /// The links (next, prev) of list index k, a disk's or a sentinel's,
+    /// chosen without a branch: whether a neighbour in a list is a disk or
+    /// the sentinel is a coin toss in a dilute gas.
+    #[inline(always)]
+    fn links(&mut self, k: u32) -> *mut u32 {
+        let n = self.slot.len();
+        let k = k as usize;
+        debug_assert!(k < n + self.sentinel.len());
+        let disk = self.slot.as_mut_ptr().wrapping_add(k) as usize;
+        let cell = self.sentinel.as_mut_ptr().wrapping_add(k.wrapping_sub(n)) as usize;
+        // both records start with `next: u32, prev: u32` (repr(C))
+        select(k < n, disk, cell) as *mut u32
+    }
+
+    #[inline(always)]
+    fn set_next(&mut self, k: u32, next: u32) {
+        // SAFETY: `links` points into `slot` or `sentinel` for every list
+        // index k < n + cells, and both records begin with `next`
+        unsafe { self.links(k).write(next) }
+    }
+
+    #[inline(always)]
+    fn set_prev(&mut self, k: u32, prev: u32) {
+        // SAFETY: as in `set_next`; `prev` follows `next` in both records
+        unsafe { self.links(k).add(1).write(prev) }
     }
 
     #[inline]
@@ -134,36 +215,38 @@ impl CellGrid {
     /// Inserts i into the cell at column cx, row cy (no division).
     #[inline]
     pub fn insert_at(&mut self, i: usize, cx: usize, cy: usize) {
-        let s = self.n + cy * self.nx + cx;
-        let first = self.link[s].next;
-        self.link[i] = Link { next: first, prev: s as u32, cx: cx as u32, cy: cy as u32 };
-        self.link[first as usize].prev = i as u32;
-        self.link[s].next = i as u32;
+        let c = cy * self.nx + cx;
+        let s = (self.slot.len() + c) as u32;
+        let first = self.sentinel[c].next;
+        let k = &mut self.slot[i];
+        (k.next, k.prev, k.cx, k.cy) = (first, s, cx as u32, cy as u32);
+        self.set_prev(first, i as u32);
+        self.sentinel[c].next = i as u32;
     }
 
     #[inline]
     pub fn remove(&mut self, i: usize) {
-        let Link { next, prev, .. } = self.link[i];
-        self.link[prev as usize].next = next;
-        self.link[next as usize].prev = prev;
+        let Slot { next, prev, .. } = self.slot[i];
+        self.set_next(prev, next);
+        self.set_prev(next, prev);
     }
 
     /// First particle of cell c, or [`CellGrid::end`] of c if it is empty.
     #[inline]
     pub fn head(&self, c: usize) -> u32 {
-        self.link[self.n + c].next
+        self.sentinel[c].next
     }
 
     /// The value after the last particle of cell c (its sentinel).
     #[inline]
     pub fn end(&self, c: usize) -> u32 {
-        (self.n + c) as u32
+        (self.slot.len() + c) as u32
     }
 
-    /// The particle after k in its cell ([`CellGrid::end`] of the cell at the end).
+    /// The particle after disk k in its cell ([`CellGrid::end`] of the cell at the end).
     #[inline]
     pub fn next(&self, k: usize) -> u32 {
-        self.link[k].next
+        self.slot[k].next
     }
 
     /// Calls `f` for every particle in cell `c`.
@@ -173,10 +256,38 @@ impl CellGrid {
         let mut k = self.head(c);
         while k != end {
             f(k as usize);
-            k = self.link[k as usize].next;
+            k = self.slot[k as usize].next;
         }
     }
 
+    /// Renumbers the disks: slot k takes the disk (and item) of old slot
+    /// `order[k]`, and the lists are rebuilt with it in cell `cell[order[k]]`,
+    /// in order of k. `scratch` is reused (no allocation once grown).
+    pub fn renumber(&mut self, order: &[u32], cell: &[u32], scratch: &mut Vec<P>) {
+        scratch.clear();
+        scratch.extend(order.iter().map(|&old| self.slot[old as usize].item));
+        self.clear();
+        for (k, (&old, &item)) in order.iter().zip(scratch.iter()).enumerate() {
+            self.slot[k].item = item;
+            self.insert(k, cell[old as usize] as usize);
+        }
+    }
+
+    /// The three cells that a disk crossing along `axis` (0: xi, 1: eta)
+    /// into the cell at (cx, cy) newly has in its 3x3 block: those of the
+    /// column (axis 0) or row (axis 1) `beyond`.
+    #[inline(always)]
+    pub fn beyond(&self, axis: usize, (cx, cy): (usize, usize), beyond: usize) -> [usize; 3] {
+        if axis == 0 {
+            CellGrid::around(cy, self.ny).map(|row| row * self.nx + beyond)
+        } else {
+            CellGrid::around(cx, self.nx).map(|col| beyond * self.nx + col)
+        }
+    }
+}
+
+/// Index arithmetic on the periodic grid (no items involved).
+impl CellGrid<()> {
     /// Neighbour column/row with periodic wrap.
     #[inline]
     pub fn shift(k: usize, d: isize, n: usize) -> usize {
@@ -197,18 +308,6 @@ impl CellGrid {
         select(up, select(k + 1 == n, 0, k + 1), select(k == 0, n - 1, k.wrapping_sub(1)))
     }
 
-    /// The three cells that a disk crossing along `axis` (0: xi, 1: eta)
-    /// into the cell at (cx, cy) newly has in its 3x3 block: those of the
-    /// column (axis 0) or row (axis 1) `beyond`.
-    #[inline(always)]
-    pub fn beyond(&self, axis: usize, (cx, cy): (usize, usize), beyond: usize) -> [usize; 3] {
-        if axis == 0 {
-            Self::around(cy, self.ny).map(|row| row * self.nx + beyond)
-        } else {
-            Self::around(cx, self.nx).map(|col| beyond * self.nx + col)
-        }
-    }
-
     /// Column before, at and after `k` with periodic wrap.
     #[inline]
     pub fn around(k: usize, n: usize) -> [usize; 3] {
@@ -224,7 +323,7 @@ mod tests {
     #[test]
     fn lists_match_a_plain_model() {
         let n = 200;
-        let mut g = CellGrid::new(30.0, 5.0, n).unwrap();
+        let mut g = CellGrid::new(30.0, 5.0, n, ()).unwrap();
         let cells = g.nx * g.ny;
         let mut rnd = crate::edmd::test_uniform(3);
         let mut model: Vec<Option<usize>> = vec![None; n];

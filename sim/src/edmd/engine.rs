@@ -192,8 +192,7 @@ pub mod prefetch {
 /// What particle i has scheduled. The exit times through the walls of its
 /// cell are kept per axis: a crossing along one axis leaves the exit along
 /// the other unchanged (same path, same walls), so only one is recomputed.
-/// Stored in [`Body`] and `partner`; the sides of the exits live in
-/// `exit_side` (2 bytes per disk, cache resident).
+/// Stored in [`Sched`].
 #[derive(Debug, Clone, Copy)]
 struct Pending {
     coll_t: f64,
@@ -211,23 +210,6 @@ impl Pending {
     }
 }
 
-/// One disk's state and the times of its pending events, together in one
-/// cache line: every event reads and writes both. (The partner, read less
-/// often, lives apart.)
-#[derive(Debug, Clone, Copy)]
-#[repr(C, align(64))]
-struct Body {
-    p: Particle,
-    coll_t: f64,
-    /// Exit times through the xi and the eta walls (local clock).
-    exit: [f64; 2],
-}
-
-const _: () = assert!(std::mem::size_of::<Body>() == 64);
-
-const BODY_NONE: Body =
-    Body { p: Particle { xi: 0.0, eta: 0.0, vx: 0.0, vy: 0.0, t: 0.0 }, coll_t: f64::INFINITY, exit: [f64::INFINITY; 2] };
-
 /// Inelastic-collapse watch of one disk: time of its last collision, start
 /// of the current run of rapid collisions and their number. (A 16-byte
 /// version, the run's span in single precision, measured no faster at
@@ -238,6 +220,37 @@ struct Burst {
     start: f64,
     count: u32,
 }
+
+/// One disk's pending events, with the sides of its exits and its
+/// collapse watch, in one cache line: what an event of the disk reads and
+/// writes besides its state, which shares a line with its cell links
+/// ([`CellGrid`]), so that a scan meeting a disk reads one line, not two.
+/// (Before, the state shared a line with the pending times and the partner,
+/// links, exit sides and watch were four arrays apart.)
+#[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
+struct Sched {
+    coll_t: f64,
+    /// Exit times through the xi and the eta walls (local clock).
+    exit: [f64; 2],
+    burst: Burst,
+    /// Predicted partner and that partner's collision count then.
+    partner: [u32; 2],
+    /// Side of each pending exit: +1 upper wall, -1 lower wall.
+    exit_side: [i8; 2],
+}
+
+const _: () = assert!(std::mem::size_of::<Sched>() == 64);
+
+const SCHED_NONE: Sched = Sched {
+    coll_t: f64::INFINITY,
+    exit: [f64::INFINITY; 2],
+    burst: Burst { last: f64::NEG_INFINITY, start: 0.0, count: 0 },
+    partner: [u32::MAX, 0],
+    exit_side: [1; 2],
+};
+
+const PARTICLE_NONE: Particle = Particle { xi: 0.0, eta: 0.0, vx: 0.0, vy: 0.0, t: 0.0 };
 
 /// What one call of [`System::step`] did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -256,17 +269,16 @@ pub enum Event {
 pub struct System<Q: EventQueue = CalendarQueue> {
     frame: ShearFrame,
     alpha: f64,
-    /// Each disk's state with its scheduled times, one cache line per disk.
-    body: Vec<Body>,
-    /// Each disk's predicted partner and that partner's collision count then.
-    partner: Vec<[u32; 2]>,
+    /// Each disk's scheduled events, one cache line per disk (its state
+    /// is in `grid`, with its links).
+    sched: Vec<Sched>,
     count: Vec<u32>,
     /// Disks are renumbered in cell order at every rebuild: `id[k]` is the
     /// original index (the order of the initial state) of the disk in slot k,
     /// `slot[i]` the slot of disk i.
     id: Vec<u32>,
     slot: Vec<u32>,
-    grid: CellGrid,
+    grid: CellGrid<Particle>,
     queue: Q,
     config: Config,
     /// `config.wide` and the CPU has the wide features.
@@ -287,9 +299,6 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     ahead: [usize; 2],
     staged: [u32; 18],
     staged_len: usize,
-    /// Side of each pending exit: +1 upper wall, -1 lower wall.
-    exit_side: Vec<[i8; 2]>,
-    burst: Vec<Burst>,
     collisions_at_rebuild: u64,
     events_at_rebuild: u64,
     events_since_collision: u64,
@@ -305,9 +314,9 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     /// Scratch of the renumbering (no allocation per rebuild).
     cell_start: Vec<u32>,
     order: Vec<u32>,
-    scratch_body: Vec<Body>,
+    scratch_particle: Vec<Particle>,
     scratch_u32: Vec<u32>,
-    scratch_burst: Vec<Burst>,
+    scratch_sched: Vec<Sched>,
 }
 
 impl System<CalendarQueue> {
@@ -341,16 +350,18 @@ impl<Q: EventQueue> System<Q> {
         if velocities.len() != n || n < 2 {
             return Err(SimError::Internal("state needs >= 2 positions and as many velocities".into()));
         }
-        let grid = CellGrid::new(l, config.cell_width, n).ok_or(SimError::InvalidParameter {
+        let mut grid = CellGrid::new(l, config.cell_width, n, PARTICLE_NONE).ok_or(SimError::InvalidParameter {
             name: "n_particles / density",
             value: format!("box side {l}"),
             allowed: "a box side of at least 4.48 sigma (4 cells of width sqrt(5)/2)",
         })?;
+        for (k, p) in init::particles(positions, velocities).into_iter().enumerate() {
+            *grid.item_mut(k) = p;
+        }
         let mut s = Self {
             frame: ShearFrame { l, a: shear_rate, gamma0: 0.0 },
             alpha,
-            body: init::particles(positions, velocities).into_iter().map(|p| Body { p, ..BODY_NONE }).collect(),
-            partner: vec![[u32::MAX, 0]; n],
+            sched: vec![SCHED_NONE; n],
             count: vec![0; n],
             id: (0..n as u32).collect(),
             slot: (0..n as u32).collect(),
@@ -370,8 +381,6 @@ impl<Q: EventQueue> System<Q> {
             ahead: [usize::MAX; 2],
             staged: [0; 18],
             staged_len: 0,
-            exit_side: vec![[1; 2]; n],
-            burst: vec![Burst { last: f64::NEG_INFINITY, start: 0.0, count: 0 }; n],
             collisions_at_rebuild: 0,
             events_at_rebuild: 0,
             events_since_collision: 0,
@@ -383,9 +392,9 @@ impl<Q: EventQueue> System<Q> {
             phase_terms: 11,
             cell_start: Vec::new(),
             order: Vec::new(),
-            scratch_body: Vec::new(),
+            scratch_particle: Vec::new(),
             scratch_u32: Vec::new(),
-            scratch_burst: Vec::new(),
+            scratch_sched: Vec::new(),
         };
         let phases = |cells: usize| {
             (0..cells).map(|c| (2.0 * std::f64::consts::PI * c as f64 / cells as f64).sin_cos()).map(|(s, c)| (c, s)).collect()
@@ -400,7 +409,7 @@ impl<Q: EventQueue> System<Q> {
     }
 
     pub fn n(&self) -> usize {
-        self.body.len()
+        self.sched.len()
     }
     pub fn box_side(&self) -> f64 {
         self.frame.l
@@ -459,12 +468,7 @@ impl<Q: EventQueue> System<Q> {
         fn bytes<T>(v: &[T]) -> usize {
             std::mem::size_of_val(v)
         }
-        bytes(&self.body)
-            + bytes(&self.partner)
-            + bytes(&self.count)
-            + bytes(&self.exit_side)
-            + bytes(&self.burst)
-            + self.grid.bytes()
+        bytes(&self.sched) + bytes(&self.count) + self.grid.bytes()
             + self.queue.bytes()
     }
 
@@ -475,7 +479,7 @@ impl<Q: EventQueue> System<Q> {
 
     /// Every disk streamed to the current time (not stored).
     pub fn current(&self) -> impl Iterator<Item = Particle> + '_ {
-        self.body.iter().map(move |b| self.frame.stream(&b.p, self.now))
+        self.grid.items().map(move |p| self.frame.stream(p, self.now))
     }
 
     /// Sheared-frame positions (xi, eta) in [0, L)^2 and peculiar velocities
@@ -484,7 +488,7 @@ impl<Q: EventQueue> System<Q> {
         let l = self.frame.l;
         self.slot
             .iter()
-            .map(|&k| self.frame.stream(&self.body[k as usize].p, self.now))
+            .map(|&k| self.frame.stream(self.grid.item(k as usize), self.now))
             .map(|q| (wrap(q.xi, l), wrap(q.eta, l), q.vx, q.vy))
             .collect()
     }
@@ -524,8 +528,8 @@ impl<Q: EventQueue> System<Q> {
         let g = &self.grid;
         let mut m = MomentSums::default();
         let (mut cx, mut sx, mut cy, mut sy, mut cv, mut sv) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        for (i, b) in self.body.iter().enumerate() {
-            let q = self.frame.stream(&b.p, self.now);
+        for (i, p) in g.items().enumerate() {
+            let q = self.frame.stream(p, self.now);
             m.add(q.vx, q.vy);
             let (col, row) = g.coords_of(i);
             let (c1, s1) = rotate(self.phase_x[col], k * (q.xi - col as f64 * g.wx), self.phase_terms);
@@ -537,7 +541,7 @@ impl<Q: EventQueue> System<Q> {
             cv += q.vx * c2;
             sv += q.vx * s2;
         }
-        let n = self.body.len() as f64;
+        let n = g.len() as f64;
         let t = m.temperature();
         let h = Homogeneity {
             density_mode_x: cx.hypot(sx) / n,
@@ -566,7 +570,7 @@ impl<Q: EventQueue> System<Q> {
     /// Time reversal: V -> -V and a -> -a (the lab velocities flip).
     pub fn reverse(&mut self) {
         self.rebuild(false);
-        for q in self.body.iter_mut().map(|b| &mut b.p) {
+        for q in self.grid.items_mut() {
             q.vx = -q.vx;
             q.vy = -q.vy;
         }
@@ -579,7 +583,7 @@ impl<Q: EventQueue> System<Q> {
     pub fn pending(&self, i: usize) -> (f64, u32, f64, i8) {
         let k = self.slot[i] as usize;
         let p = self.sched(k);
-        let side = self.exit_side[k];
+        let side = self.sched[k].exit_side;
         let (cross_t, cross_dir) = if p.exit[0] <= p.exit[1] { (p.exit[0], side[0]) } else { (p.exit[1], 2 * side[1]) };
         let partner = if p.partner == u32::MAX { u32::MAX } else { self.id[p.partner as usize] };
         (p.coll_t, partner, cross_t, cross_dir)
@@ -609,10 +613,9 @@ impl<Q: EventQueue> System<Q> {
         if self.prefetch & prefetch::HINTS == 0 {
             return self.queue.min();
         }
-        let (body, partner, grid) = (&self.body, &self.partner, &self.grid);
+        let (sched, grid) = (&self.sched, &self.grid);
         let next = self.queue.min_hinting(|k| {
-            crate::prefetch::prefetch(body, k);
-            crate::prefetch::prefetch(partner, k);
+            crate::prefetch::prefetch(sched, k);
             grid.prefetch(k);
         });
         if self.prefetch & prefetch::PIPELINE != 0 {
@@ -628,13 +631,13 @@ impl<Q: EventQueue> System<Q> {
     #[inline(always)]
     fn pipeline_step(&mut self) {
         let g = &self.grid;
-        let n = self.body.len();
+        let n = g.len();
         for &c in &self.staged[..self.staged_len] {
             let first = g.head(c as usize) as usize;
             // an empty cell's head is its sentinel: hint disk 0 instead, which
             // is cached, rather than an address beyond the arrays
             let first = select(first < n, first, 0);
-            self.prefetch_disk(first);
+            g.prefetch(first);
         }
         self.staged_len = 0;
         let ahead = self.ahead;
@@ -644,13 +647,6 @@ impl<Q: EventQueue> System<Q> {
                 self.stage_cells(k);
             }
         }
-    }
-
-    /// Prefetches what a scan reads of disk k: its state and its list record.
-    #[inline(always)]
-    fn prefetch_disk(&self, k: usize) {
-        crate::prefetch::prefetch(&self.body, k);
-        self.grid.prefetch(k);
     }
 
     /// Prefetches the sentinels of the cells that disk k's pending event
@@ -664,7 +660,7 @@ impl<Q: EventQueue> System<Q> {
     /// 3x3 block, from its list record (0.96x).
     #[inline(always)]
     fn stage_cells(&mut self, k: usize) {
-        let b = self.body[k];
+        let b = self.sched[k];
         let (cx, cy) = self.grid.coords_of(k);
         let eta_first = b.exit[1] < b.exit[0];
         let at = self.staged_len;
@@ -672,10 +668,9 @@ impl<Q: EventQueue> System<Q> {
             // the partner's records, which nothing else hints (its queue
             // entry is elsewhere; partner[k] was hinted with k), and both
             // collapse watches, read only at collisions
-            let j = self.partner[k][0] as usize;
-            self.prefetch_disk(j);
-            crate::prefetch::prefetch(&self.burst, k);
-            crate::prefetch::prefetch(&self.burst, j);
+            let j = b.partner[0] as usize;
+            self.grid.prefetch(j);
+            crate::prefetch::prefetch(&self.sched, j);
             let cells = self.stencil(k);
             for (s, c) in self.staged[at..].iter_mut().zip(cells) {
                 *s = c as u32;
@@ -686,7 +681,7 @@ impl<Q: EventQueue> System<Q> {
         }
         let g = &self.grid;
         let axis = eta_first as usize;
-        let up = self.exit_side[k][axis] > 0;
+        let up = b.exit_side[axis] > 0;
         let (c, n) = if eta_first { (cy, g.ny) } else { (cx, g.nx) };
         let moved = CellGrid::step(c, n, up);
         let entered = if eta_first { (cx, moved) } else { (moved, cy) };
@@ -722,7 +717,7 @@ impl<Q: EventQueue> System<Q> {
             if self.count[j] != pe.partner_count {
                 // i's path and cell are unchanged: only its collisions are re-predicted
                 self.stale += 1;
-                self.body[i].p = self.frame.stream(&self.body[i].p, t);
+                *self.grid.item_mut(i) = self.frame.stream(self.grid.item(i), t);
                 let (best, partner, pc) = self.scan_stencil(i);
                 let mut pe = pe;
                 (pe.coll_t, pe.partner, pe.partner_count) = (best, partner, pc);
@@ -733,7 +728,7 @@ impl<Q: EventQueue> System<Q> {
             self.events += 1;
             self.collide(i, j)?;
             if self.collisions - self.collisions_at_rebuild
-                >= (self.config.rebase_collisions_per_particle * self.body.len() as f64) as u64
+                >= (self.config.rebase_collisions_per_particle * self.sched.len() as f64) as u64
             {
                 self.rebuild(false);
             }
@@ -746,7 +741,7 @@ impl<Q: EventQueue> System<Q> {
                 self.events_since_collision = 0;
             } else {
                 self.events_since_collision += 1;
-                if self.events_since_collision > 10 * self.body.len() as u64 + 1000 {
+                if self.events_since_collision > 10 * self.sched.len() as u64 + 1000 {
                     return Err(SimError::Internal(format!(
                         "{} cell crossings at the same time t = {}",
                         self.events_since_collision,
@@ -755,9 +750,9 @@ impl<Q: EventQueue> System<Q> {
                 }
             }
             if eta_first {
-                self.cross::<1>(i, self.exit_side[i][1]);
+                self.cross::<1>(i, self.sched[i].exit_side[1]);
             } else {
-                self.cross::<0>(i, self.exit_side[i][0]);
+                self.cross::<0>(i, self.sched[i].exit_side[0]);
             }
             Ok(Event::CellCrossing)
         }
@@ -805,16 +800,15 @@ impl<Q: EventQueue> System<Q> {
     /// The pending events of i.
     #[inline(always)]
     fn sched(&self, i: usize) -> Pending {
-        let b = &self.body[i];
-        let [partner, partner_count] = self.partner[i];
+        let b = &self.sched[i];
+        let [partner, partner_count] = b.partner;
         Pending { coll_t: b.coll_t, exit: b.exit, partner, partner_count }
     }
 
     #[inline(always)]
     fn store(&mut self, i: usize, pe: Pending) {
-        let b = &mut self.body[i];
-        (b.coll_t, b.exit) = (pe.coll_t, pe.exit);
-        self.partner[i] = [pe.partner, pe.partner_count];
+        let b = &mut self.sched[i];
+        (b.coll_t, b.exit, b.partner) = (pe.coll_t, pe.exit, [pe.partner, pe.partner_count]);
     }
 
     #[inline]
@@ -834,7 +828,7 @@ impl<Q: EventQueue> System<Q> {
     /// (time, partner, partner's collision count).
     #[inline(always)]
     fn scan_stencil(&self, i: usize) -> (f64, u32, u32) {
-        let pi = self.body[i].p;
+        let pi = *self.grid.item(i);
         let (best, partner) = self.scan_cells(&pi, self.stencil(i), (f64::INFINITY, u32::MAX));
         (best, partner, self.count_of(partner))
     }
@@ -869,14 +863,14 @@ impl<Q: EventQueue> System<Q> {
     #[inline(always)]
     fn scan_stencil_pair(&self, i: usize, j: usize) -> [(f64, u32, u32); 2] {
         debug_assert_eq!(self.grid.cell_of(i), self.grid.cell_of(j));
-        let (pi, pj) = (self.body[i].p, self.body[j].p);
+        let (pi, pj) = (*self.grid.item(i), *self.grid.item(j));
         let gamma = self.frame.gamma(self.now);
         let (mut best_i, mut best_j) = ((f64::INFINITY, u32::MAX), (f64::INFINITY, u32::MAX));
         for c in self.stencil(i) {
             let end = self.grid.end(c);
             let mut k = self.grid.head(c);
             while k != end {
-                let pk = self.frame.stream(&self.body[k as usize].p, self.now);
+                let pk = self.frame.stream(self.grid.item(k as usize), self.now);
                 keep_earlier(&mut best_i, contact_at(&self.frame, self.now, &pi, &pk, gamma), k);
                 keep_earlier(&mut best_j, contact_at(&self.frame, self.now, &pj, &pk, gamma), k);
                 k = self.grid.next(k as usize);
@@ -899,7 +893,7 @@ impl<Q: EventQueue> System<Q> {
                 let ju = j as usize;
                 // i itself is met too (no test for it): streamed to `now` it is
                 // at zero separation, and contact_time(0, 0) is infinite.
-                keep_earlier(&mut best, pair_time(&self.frame, self.now, pi, &self.body[ju].p, gamma), j);
+                keep_earlier(&mut best, pair_time(&self.frame, self.now, pi, self.grid.item(ju), gamma), j);
                 j = self.grid.next(ju);
             }
         }
@@ -920,7 +914,7 @@ impl<Q: EventQueue> System<Q> {
         let (tx, sx) = self.exit_xi(i);
         let (ty, sy) = self.exit_eta(i);
         let pe = Pending { coll_t: best, partner, partner_count: pc, exit: [tx, ty] };
-        self.exit_side[i] = [sx, sy];
+        self.sched[i].exit_side = [sx, sy];
         self.store(i, pe);
         pe.time()
     }
@@ -929,8 +923,8 @@ impl<Q: EventQueue> System<Q> {
     /// xi(tau) = xi + B tau - a v_y tau^2 is a parabola (see `ShearFrame::stream`).
     #[inline(always)]
     fn exit_xi(&self, i: usize) -> (f64, i8) {
-        let q = &self.body[i].p;
         let g = &self.grid;
+        let q = g.item(i);
         let (cx, _) = g.coords_of(i);
         let b = q.vx - self.frame.gamma(self.now) * q.vy;
         let (tx, sx) = exit_time(q.xi, b, self.frame.a * q.vy, cx as f64 * g.wx, (cx + 1) as f64 * g.wx);
@@ -940,8 +934,8 @@ impl<Q: EventQueue> System<Q> {
     /// Next exit of i (at `now`) through the eta walls: a straight line.
     #[inline(always)]
     fn exit_eta(&self, i: usize) -> (f64, i8) {
-        let q = &self.body[i].p;
         let g = &self.grid;
+        let q = g.item(i);
         let (_, cy) = g.coords_of(i);
         let (ty, sy) = exit_time_linear(q.eta, q.vy, cy as f64 * g.wy, (cy + 1) as f64 * g.wy);
         (self.now + ty, sy)
@@ -959,8 +953,8 @@ impl<Q: EventQueue> System<Q> {
                 }
             }
         }
-        let mut pi = self.frame.stream(&self.body[i].p, t);
-        let mut pj = self.frame.stream(&self.body[j].p, t);
+        let mut pi = self.frame.stream(self.grid.item(i), t);
+        let mut pj = self.frame.stream(self.grid.item(j), t);
         let (r, g) = self.frame.relative(&pi, &pj, self.frame.gamma(t));
         let dist = (r[0] * r[0] + r[1] * r[1]).sqrt();
         self.max_overlap = self.max_overlap.max(1.0 - dist);
@@ -972,14 +966,14 @@ impl<Q: EventQueue> System<Q> {
         self.virial[0] += r[0] * dv[0];
         self.virial[1] += r[0] * dv[1];
         self.virial[2] += r[1] * dv[1];
-        self.body[i].p = pi;
-        self.body[j].p = pj;
+        *self.grid.item_mut(i) = pi;
+        *self.grid.item_mut(j) = pj;
         self.count[i] = self.count[i].wrapping_add(1);
         self.count[j] = self.count[j].wrapping_add(1);
         self.collisions += 1;
         self.events_since_collision = 0;
         for k in [i, j] {
-            let b = &mut self.burst[k];
+            let b = &mut self.sched[k].burst;
             if t - b.last < RAPID_DT {
                 b.count += 1;
                 if b.count >= RAPID_COUNT {
@@ -1011,7 +1005,7 @@ impl<Q: EventQueue> System<Q> {
     #[inline(always)]
     fn cross<const AXIS: usize>(&mut self, i: usize, side: i8) {
         let l = self.frame.l;
-        let mut q = self.frame.stream(&self.body[i].p, self.now);
+        let mut q = self.frame.stream(self.grid.item(i), self.now);
         let (nx, ny) = (self.grid.nx, self.grid.ny);
         let (cx, cy) = self.grid.coords_of(i);
         let (c, n) = if AXIS == 0 { (cx, nx) } else { (cy, ny) };
@@ -1034,11 +1028,11 @@ impl<Q: EventQueue> System<Q> {
                 self.grid.prefetch_cell(c);
             }
         }
-        self.body[i].p = q;
+        *self.grid.item_mut(i) = q;
         self.grid.remove(i);
         self.grid.insert_at(i, cx, cy);
         let mut pe = self.sched(i);
-        (pe.exit[AXIS], self.exit_side[i][AXIS]) = if AXIS == 0 { self.exit_xi(i) } else { self.exit_eta(i) };
+        (pe.exit[AXIS], self.sched[i].exit_side[AXIS]) = if AXIS == 0 { self.exit_xi(i) } else { self.exit_eta(i) };
         if self.prefetch & prefetch::QUEUE_SLOT != 0 {
             // the scans below rarely bring the event forward: i's new slot
             // in the queue is most likely the one for the time known now
@@ -1067,9 +1061,9 @@ impl<Q: EventQueue> System<Q> {
         let gamma = self.frame.gamma(self.now);
         let (nx, ny) = (self.grid.nx, self.grid.ny);
         self.best.fill((f64::INFINITY, u32::MAX));
-        let (frame, now, body, grid, best) = (&self.frame, self.now, &self.body, &self.grid, &mut self.best);
+        let (frame, now, grid, best) = (&self.frame, self.now, &self.grid, &mut self.best);
         let mut test = |i: usize, j: usize| {
-            let t = pair_time(frame, now, &body[i].p, &body[j].p, gamma);
+            let t = pair_time(frame, now, grid.item(i), grid.item(j), gamma);
             if t < best[i].0 {
                 best[i] = (t, j as u32);
             }
@@ -1104,12 +1098,12 @@ impl<Q: EventQueue> System<Q> {
                 }
             }
         }
-        for i in 0..self.body.len() {
+        for i in 0..self.sched.len() {
             let (coll_t, partner) = self.best[i];
             let partner_count = self.count_of(partner);
             let (tx, sx) = self.exit_xi(i);
             let (ty, sy) = self.exit_eta(i);
-            self.exit_side[i] = [sx, sy];
+            self.sched[i].exit_side = [sx, sy];
             let pe = Pending { coll_t, exit: [tx, ty], partner, partner_count };
             self.store(i, pe);
             self.times[i] = pe.time();
@@ -1126,12 +1120,12 @@ impl<Q: EventQueue> System<Q> {
     /// that survives a rebuild is moved (predictions are redone anyway), and
     /// the cell lists are rebuilt in the new numbering.
     fn renumber_by_cell(&mut self) {
-        let n = self.body.len();
+        let n = self.sched.len();
         let cells = self.grid.nx * self.grid.ny;
         // each disk located once; counting sort by cell, stable in slot order
         let located = &mut self.scratch_u32;
         located.clear();
-        located.extend(self.body.iter().map(|b| self.grid.locate(b.p.xi, b.p.eta) as u32));
+        located.extend(self.grid.items().map(|p| self.grid.locate(p.xi, p.eta) as u32));
         let start = &mut self.cell_start;
         start.clear();
         start.resize(cells + 1, 0);
@@ -1148,13 +1142,9 @@ impl<Q: EventQueue> System<Q> {
             start[c as usize] += 1;
         }
         // rebin in the new numbering: slot k holds the disk located[order[k]]
-        self.grid.clear();
-        for (k, &old) in order.iter().enumerate() {
-            self.grid.insert(k, located[old as usize] as usize);
-        }
-        permute(&mut self.body, order, &mut self.scratch_body);
+        self.grid.renumber(order, located, &mut self.scratch_particle);
+        permute(&mut self.sched, order, &mut self.scratch_sched);
         permute(&mut self.count, order, &mut self.scratch_u32);
-        permute(&mut self.burst, order, &mut self.scratch_burst);
         permute(&mut self.id, order, &mut self.scratch_u32);
         for (k, &i) in self.id.iter().enumerate() {
             self.slot[i as usize] = k as u32;
@@ -1168,7 +1158,7 @@ impl<Q: EventQueue> System<Q> {
         let l = self.frame.l;
         let a = self.frame.a;
         let shift = if remap { a.signum() } else { 0.0 };
-        for q in self.body.iter_mut().map(|b| &mut b.p) {
+        for q in self.grid.items_mut() {
             let mut s = self.frame.stream(q, now);
             s.xi = wrap(s.xi + shift * (s.eta - 0.5 * l), l);
             s.eta = wrap(s.eta, l);
@@ -1176,7 +1166,7 @@ impl<Q: EventQueue> System<Q> {
             *q = s;
         }
         self.frame.gamma0 = if remap { -0.5 * a.signum() } else { self.frame.gamma(now) };
-        for b in &mut self.burst {
+        for b in self.sched.iter_mut().map(|s| &mut s.burst) {
             b.last -= now;
             b.start -= now;
         }

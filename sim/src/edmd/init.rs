@@ -43,7 +43,7 @@ pub fn place<R: rand::Rng>(n: usize, l: f64, rng: &mut R) -> Result<Vec<(f64, f6
 }
 
 fn rsa<R: rand::Rng>(n: usize, l: f64, rng: &mut R, max_attempts: u64) -> Option<Vec<(f64, f64)>> {
-    let mut grid = CellGrid::new(l, 1.0, n)?; // >= 4 cells: 3x3 stencil is exact
+    let mut grid = CellGrid::new(l, 1.0, n, ())?; // >= 4 cells: 3x3 stencil is exact
     let mut pos: Vec<(f64, f64)> = Vec::with_capacity(n);
     let mut attempts = 0u64;
     let half = 0.5 * l;
