@@ -26,7 +26,7 @@
 //! 3.2 collisions per particle at the paper's parameters).
 //!
 //! Large systems: the arrays the event loop touches take about 200 bytes per
-//! disk (`event_loop_mib` in the JSON: 0.36 MiB at N = 2000, 9.5 at 5e4, 19
+//! disk (`event_loop_mib` in the JSON: 0.38 MiB at N = 2000, 9.8 at 5e4, 19.6
 //! at 1e5). `--latency` prints what one scattered load costs here as an
 //! array grows (a dependent pointer chase, one JSON line per size): about
 //! 6-8 ns up to 1 MiB (the L2 cache), 40-50 ns from 3 to 8 MiB, and 125-140
@@ -59,17 +59,19 @@
 //! per collision stay flat: events are taken in time order, so each belongs
 //! to a disk at a random place in memory. `scripts/instructions-per-collision`
 //! counts them with valgrind, the same on any host however busy: with the
-//! software prefetches off, 8898 at N = 500, 8887 at 2000, 8880 at 2e4 and
-//! 8867 at 1e5 (the prefetches add 243 at 500 and 2622 at 1e5, where the
-//! pipeline runs). The data references per collision are flat too (2304 at
-//! 500, 2306 at 1e5), but with a 2 MiB cache (this core's second level)
-//! cachegrind counts 0 misses per collision at 500 and 116 reads and 23
-//! writes at 1e5. Every one of those reads waits 40-50 ns or, when the host
-//! takes the shared cache, 130-190 ns (`--latency`); to keep the growth from
-//! 500 to 1e5 within that of log N (1.85x, about 1100 ns more per collision
-//! than the 1.29 us at 500), the loop would need about 5 of them in flight
-//! at all times in the first case, and 16, as many as the core's first-level
-//! cache can track (its fill buffers), in the second. A replay that prefetched the data
+//! software prefetches off, 8443 at N = 500, 8431 at 2000, 8423 at 2e4 and
+//! 8410 at 1e5 (the prefetches add 185 at 500 and 2196 at 1e5, where the
+//! pipeline runs). The data references per collision are flat too (2176 at
+//! 500, 2177 at 1e5), but with a 2 MiB cache (this core's second level)
+//! cachegrind counts 0 misses per collision at 500 and 82 reads and 22
+//! writes at 1e5 (116 and 23 before a disk's state shared its line with its
+//! cell links; see `sim::edmd::cells`). Every one of those reads waits 40-50
+//! ns or, when the host takes the shared cache, 130-190 ns (`--latency`); to
+//! keep the growth from 500 to 1e5 within that of log N (1.85x, so about
+//! 0.85 x 1.1-1.3 us, about 1000 ns, more per collision than at 500), the
+//! loop would need about 4 of them in flight at all times in the first case,
+//! and 11-16, as many as the core's first-level cache can track (its fill
+//! buffers), in the second. A replay that prefetched the data
 //! of the exact future events (the event disk's records and the queue lines)
 //! gained at most about 1.2x; one that prefetched, two events ahead, every
 //! line an event reads, the cells and the neighbours found in them too,

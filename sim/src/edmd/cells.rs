@@ -15,9 +15,17 @@ pub const MIN_CELL_XI: f64 = 1.118_033_988_749_895;
 /// A disk's place in its cell's list, with the cell's column and row and
 /// the disk's own data (`item`, its state in the event loop), in one cache
 /// line: a scan that walks a list reads each disk's link and state from the
-/// same line. (Before, links were 16-byte records apart from the states, so
-/// every disk met cost two lines. 8-byte links with the columns and rows in
-/// an array apart saved 1.9 MiB at N = 1e5 and measured 0.998x there.)
+/// same line. Before, the links were 16-byte records apart from the states,
+/// so every disk met cost two lines; merging them (with the engine's other
+/// per-disk arrays merged into one line, `engine::Sched`) cut the misses of
+/// a 2 MiB cache (this core's second level) per collision at N = 1e5 from
+/// 115 to 82 reads and from 23 to 22 writes, and the instructions from 8867
+/// to 8410 (cachegrind, prefetches off, the difference of two run lengths),
+/// for 1.07x and 1.11x at 1e5 (`scripts/bench-ab`, 24 and 30 rounds, a copy
+/// of the old binary at 0.96x and 0.99x), the same trajectories bit for bit.
+/// (8-byte links with the columns and rows in an array apart saved 1.9 MiB
+/// at N = 1e5 and measured 0.998x there.) Whether a neighbour in a list is a
+/// disk or a sentinel is read through [`CellGrid::links`] without a branch.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 struct Slot<P> {
@@ -350,5 +358,38 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Renumbering moves each item with its disk and files it in the given
+    /// cell, and the lists hold exactly the renumbered disks.
+    #[test]
+    fn renumber_moves_items_with_their_disks() {
+        let n = 300;
+        let mut g = CellGrid::new(40.0, 5.0, n, 0u64).unwrap();
+        let cells = g.nx * g.ny;
+        let mut rnd = crate::edmd::test_uniform(7);
+        let cell: Vec<u32> = (0..n).map(|_| ((rnd() * cells as f64) as usize % cells) as u32).collect();
+        for (i, &c) in cell.iter().enumerate() {
+            *g.item_mut(i) = 1000 + i as u64;
+            g.insert(i, c as usize);
+        }
+        // a random permutation: new slot k holds old disk order[k]
+        let mut order: Vec<u32> = (0..n as u32).collect();
+        for k in (1..n).rev() {
+            order.swap(k, (rnd() * (k + 1) as f64) as usize % (k + 1));
+        }
+        g.renumber(&order, &cell, &mut Vec::new());
+        for (k, &old) in order.iter().enumerate() {
+            assert_eq!(*g.item(k), 1000 + old as u64);
+            assert_eq!(g.cell_of(k), cell[old as usize] as usize);
+        }
+        let mut met = vec![0; n];
+        for c in 0..cells {
+            g.for_each_in(c, |k| {
+                assert_eq!(g.cell_of(k), c);
+                met[k] += 1;
+            });
+        }
+        assert!(met.iter().all(|&m| m == 1));
     }
 }

@@ -13,8 +13,9 @@
 //! per event) and by mispredicted branches, not by arithmetic, which shapes
 //! the code: the pair, exit and crossing kernels select instead of branching
 //! on coin-toss conditions (cachegrind: 125 -> 78 mispredicts per
-//! collision), lists have sentinels, a disk's state and pending times share
-//! one cache line, disks are renumbered in cell order at each rebuild, and
+//! collision), lists have sentinels, a disk's state shares one cache line
+//! with its cell links and its pending events one with the rest of what its
+//! own events need ([`Sched`]), disks are renumbered in cell order at each rebuild, and
 //! the records of the disks whose events come next are prefetched from the
 //! queue's hints ([`super::queue::EventQueue::min_hinting`]), and in large
 //! systems the cells and queue slots that an event will touch are
@@ -652,10 +653,12 @@ impl<Q: EventQueue> System<Q> {
     /// Prefetches the sentinels of the cells that disk k's pending event
     /// will scan, and stages them for [`System::pipeline_step`]: the 3x3
     /// block for a collision; for a crossing, the three cells beyond the
-    /// one it enters (whose sentinel is prefetched too). For a collision it also prefetches the partner's
-    /// records and both disks' collapse watches: 1.014-1.048x at N = 1e5,
-    /// median 1.025x, in seven runs of `--prefetch-ab 31,63` (200 chunks of
-    /// 0.1) against the pipeline without them. Dropped: the partner's queue
+    /// one it enters (whose sentinel is prefetched too). For a collision it
+    /// also prefetches the partner's two lines (state and [`Sched`]; before
+    /// they were merged, its records and both disks' collapse watches gained
+    /// 1.014-1.048x at N = 1e5, median 1.025x, in seven runs of
+    /// `--prefetch-ab 31,63` (200 chunks of 0.1) against the pipeline
+    /// without them). Dropped: the partner's queue
     /// entry as well (no change), and one stage more for the partner's own
     /// 3x3 block, from its list record (0.96x).
     #[inline(always)]
@@ -665,9 +668,8 @@ impl<Q: EventQueue> System<Q> {
         let eta_first = b.exit[1] < b.exit[0];
         let at = self.staged_len;
         if b.coll_t <= select(eta_first, b.exit[1], b.exit[0]) {
-            // the partner's records, which nothing else hints (its queue
-            // entry is elsewhere; partner[k] was hinted with k), and both
-            // collapse watches, read only at collisions
+            // the partner's lines, which nothing else hints (its queue
+            // entry is elsewhere)
             let j = b.partner[0] as usize;
             self.grid.prefetch(j);
             crate::prefetch::prefetch(&self.sched, j);
@@ -1051,7 +1053,7 @@ impl<Q: EventQueue> System<Q> {
         self.queue.set(i, pe.time());
     }
 
-    /// Predicts every disk's next event (all at `now`) into `body`, `partner` and
+    /// Predicts every disk's next event (all at `now`) into `sched` and
     /// `times`, testing each pair of the 3x3 blocks once: the cell, then the
     /// forward half of its neighbours (E, NW, N, NE), which with >= 4 cells
     /// per side are distinct and cover each neighbouring pair of cells once.
