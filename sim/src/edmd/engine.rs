@@ -469,8 +469,7 @@ impl<Q: EventQueue> System<Q> {
         fn bytes<T>(v: &[T]) -> usize {
             std::mem::size_of_val(v)
         }
-        bytes(&self.sched) + bytes(&self.count) + self.grid.bytes()
-            + self.queue.bytes()
+        bytes(&self.sched) + bytes(&self.count) + self.grid.bytes() + self.queue.bytes()
     }
 
     /// Collisional transfer sum r_ij (x) Delta p_i ([xx, xy, yy]) since the last call.
