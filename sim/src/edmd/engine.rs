@@ -9,8 +9,10 @@
 //! and one full re-prediction of every disk per unit strain (each pair tested
 //! once, see `predict_all`). No allocation happens in the event loop.
 //!
-//! The loop is bound by memory latency (about 12 first-level cache misses
-//! per event) and by mispredicted branches, not by arithmetic, which shapes
+//! The loop is bound by memory latency (about 8 first-level cache misses
+//! per event: cachegrind with a 48 KiB first level counts 80 reads per
+//! collision at N = 2000, 112 before a disk's state and links shared a line)
+//! and by mispredicted branches, not by arithmetic, which shapes
 //! the code: the pair, exit and crossing kernels select instead of branching
 //! on coin-toss conditions (cachegrind: 125 -> 78 mispredicts per
 //! collision), lists have sentinels, a disk's state shares one cache line
