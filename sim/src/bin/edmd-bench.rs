@@ -84,7 +84,11 @@
 //! seconds apart, so the host's slow drift cancels), next to the growth of
 //! log N; the growth of each round; and before each round the latency of a
 //! load in a 4 MiB and a 64 MiB array, which says how much of the shared
-//! last-level cache the host left to the run (`SCAN_PROBE_MIB`).
+//! last-level cache the host left to the run (`SCAN_PROBE_MIB`), and the
+//! time of one step of a dependent multiply-add chain
+//! (`core_ns_per_step_by_round`, 4 cycles: the core's clock as the host's
+//! load leaves it; see `core_step_ns`). A slow core slows N = 500 more than
+//! 1e5, whose events wait on memory, so a round's growth falls with it.
 //! `scripts/bench-ab` with a wrapper per size does the same for two sizes.
 
 use sim::SystemParams;
@@ -348,8 +352,9 @@ const SCAN_MIN_COLLISIONS: f64 = 200_000.0;
 
 /// The `--scan` summary: per size, the median cost and the median growth
 /// from the first size within a round, against the growth of log N; and per
-/// round the load latencies of [`SCAN_PROBE_MIB`] measured before it.
-fn scan_summary(sizes: &[usize], ns: &[Vec<f64>], probes: &[[f64; 2]]) -> String {
+/// round the load latencies of [`SCAN_PROBE_MIB`] and the [`core_step_ns`]
+/// measured before it.
+fn scan_summary(sizes: &[usize], ns: &[Vec<f64>], probes: &[[f64; 2]], core: &[f64]) -> String {
     let list = |f: &dyn Fn(usize) -> f64| (0..sizes.len()).map(|k| format!("{:.3}", f(k))).collect::<Vec<_>>().join(",");
     let median_ns = list(&|k| median(ns.iter().map(|r| r[k]).collect()));
     let growth = list(&|k| median(ns.iter().map(|r| r[k] / r[0]).collect()));
@@ -361,9 +366,10 @@ fn scan_summary(sizes: &[usize], ns: &[Vec<f64>], probes: &[[f64; 2]]) -> String
         .collect::<Vec<_>>()
         .join(",");
     let probes = probes.iter().map(|[a, b]| format!("[{a:.1},{b:.1}]")).collect::<Vec<_>>().join(",");
+    let core = core.iter().map(|c| format!("{c:.3}")).collect::<Vec<_>>().join(",");
     let [p4, p64] = SCAN_PROBE_MIB;
     format!(
-        "{{\"scan_rounds\":{},\"n\":[{sizes}],\"median_ns_per_collision\":[{median_ns}],\"median_growth_from_first\":[{growth}],\"log_n_growth_from_first\":[{log_growth}],\"growth_by_round\":[{growth_by_round}],\"load_ns_{p4}_{p64}_mib_by_round\":[{probes}]}}",
+        "{{\"scan_rounds\":{},\"n\":[{sizes}],\"median_ns_per_collision\":[{median_ns}],\"median_growth_from_first\":[{growth}],\"log_n_growth_from_first\":[{log_growth}],\"growth_by_round\":[{growth_by_round}],\"load_ns_{p4}_{p64}_mib_by_round\":[{probes}],\"core_ns_per_step_by_round\":[{core}]}}",
         ns.len()
     )
 }
@@ -388,6 +394,26 @@ fn dependent_load_ns(bytes: usize, seed: u64, steps: usize) -> f64 {
         k = next[k][0] as usize;
     }
     std::hint::black_box(k);
+    start.elapsed().as_secs_f64() * 1e9 / steps as f64
+}
+
+/// Time of one step of a dependent multiply-add chain held in a register (4
+/// cycles a step on current x86-64 cores: 3 for the multiply, 1 for the add),
+/// so 4 / this is the clock the core ran at in GHz. The host's load changes it
+/// as it changes the shared cache: on this guest 1.2-1.7 ns (3.3-2.4 GHz, a
+/// lower clock or a busy sibling thread on the same core), and a small system,
+/// whose events all hit the cache, slows in proportion while a large one,
+/// waiting on memory, slows less, so the growth of a `--scan` round depends
+/// on both probes.
+fn core_step_ns(steps: u64) -> f64 {
+    // opaque constants: with known ones the compiler merges steps
+    let (mut x, mul, add) =
+        std::hint::black_box((0x2545_f491_4f6c_dd1du64, 6_364_136_223_846_793_005u64, 1_442_695_040_888_963_407u64));
+    let start = Instant::now();
+    for _ in 0..steps {
+        x = x.wrapping_mul(mul).wrapping_add(add);
+    }
+    std::hint::black_box(x);
     start.elapsed().as_secs_f64() * 1e9 / steps as f64
 }
 
@@ -476,9 +502,11 @@ fn main() {
     let rounds = if a.scan { a.rounds } else { 1 };
     let mut ns = Vec::with_capacity(rounds);
     let mut probes = Vec::with_capacity(rounds);
+    let mut core = Vec::with_capacity(rounds);
     for _ in 0..rounds {
         if a.scan {
             probes.push(SCAN_PROBE_MIB.map(|mib| dependent_load_ns(mib << 20, a.seed, 500_000)));
+            core.push(core_step_ns(50_000_000));
         }
         let mut round = Vec::with_capacity(sizes.len());
         for &n in &sizes {
@@ -502,13 +530,13 @@ fn main() {
         ns.push(round);
     }
     if a.scan {
-        println!("{}", scan_summary(&sizes, &ns, &probes));
+        println!("{}", scan_summary(&sizes, &ns, &probes, &core));
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::{median, quantile, random_cycle, scan_summary};
+    use super::{core_step_ns, median, quantile, random_cycle, scan_summary};
 
     /// Nearest-rank quantiles of a small sample, unsorted on input.
     #[test]
@@ -546,11 +574,21 @@ mod tests {
     /// round twice as slow throughout gives the same growth.
     #[test]
     fn scan_growth_is_within_rounds() {
-        let s = scan_summary(&[100, 10_000], &[vec![1.0, 2.0], vec![2.0, 4.0], vec![1.0, 3.0]], &[[40.0, 150.0]; 3]);
+        let s = scan_summary(&[100, 10_000], &[vec![1.0, 2.0], vec![2.0, 4.0], vec![1.0, 3.0]], &[[40.0, 150.0]; 3], &[1.25; 3]);
         assert!(s.contains("\"median_ns_per_collision\":[1.000,3.000]"), "{s}");
         assert!(s.contains("\"median_growth_from_first\":[1.000,2.000]"), "{s}");
         assert!(s.contains("\"log_n_growth_from_first\":[1.000,2.000]"), "{s}");
         assert!(s.contains("\"growth_by_round\":[[1.000,2.000],[1.000,2.000],[1.000,3.000]]"), "{s}");
         assert!(s.contains("\"load_ns_4_64_mib_by_round\":[[40.0,150.0],[40.0,150.0],[40.0,150.0]]"), "{s}");
+        assert!(s.contains("\"core_ns_per_step_by_round\":[1.250,1.250,1.250]"), "{s}");
+    }
+
+    /// The core probe times a real chain: 4 cycles a step is 0.5-4 ns on any
+    /// clock from 1 to 8 GHz (a loop folded away by the compiler would take
+    /// about nothing; one with memory round trips would take more).
+    #[test]
+    fn core_probe_times_a_dependent_chain() {
+        let ns = core_step_ns(20_000_000);
+        assert!((0.5..4.0).contains(&ns), "{ns} ns per step");
     }
 }
