@@ -189,7 +189,12 @@ impl<P: Copy> CellGrid<P> {
 
     /// The links (next, prev) of list index k, a disk's or a sentinel's,
     /// chosen without a branch: whether a neighbour in a list is a disk or
-    /// the sentinel is a coin toss in a dilute gas.
+    /// the sentinel is a coin toss in a dilute gas. Only list indices may be
+    /// passed (k < n + cells): every `next` and `prev` ever stored is one,
+    /// since `clear` stores sentinels, `insert_at` stores only i and n + c
+    /// after indexing `slot[i]` and `sentinel[c]` (checked), and `remove`
+    /// copies stored values. (Clamping k into range instead costs 1.7% of
+    /// the instructions per collision.)
     #[inline(always)]
     fn links(&mut self, k: u32) -> *mut u32 {
         let n = self.slot.len();
@@ -201,13 +206,16 @@ impl<P: Copy> CellGrid<P> {
         select(k < n, disk, cell) as *mut u32
     }
 
+    /// Stores `next` in list index k's links; k must have been stored in a
+    /// list (see [`CellGrid::links`]).
     #[inline(always)]
     fn set_next(&mut self, k: u32, next: u32) {
-        // SAFETY: `links` points into `slot` or `sentinel` for every list
-        // index k < n + cells, and both records begin with `next`
+        // SAFETY: k is a list index, so `links` points into `slot` or
+        // `sentinel`, and both records begin with `next`
         unsafe { self.links(k).write(next) }
     }
 
+    /// As [`CellGrid::set_next`], for `prev`.
     #[inline(always)]
     fn set_prev(&mut self, k: u32, prev: u32) {
         // SAFETY: as in `set_next`; `prev` follows `next` in both records
