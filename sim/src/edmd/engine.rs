@@ -1119,9 +1119,11 @@ impl<Q: EventQueue> System<Q> {
     /// mostly through the TLB; since huge pages and the queue's hints,
     /// disabling it measured 0.998x at 1e5 (12 interleaved rounds). It stays:
     /// it costs about 1% there, and the sums over disks follow its order
-    /// (results would change in the last digits without it). Only the per-disk state
-    /// that survives a rebuild is moved (predictions are redone anyway), and
-    /// the cell lists are rebuilt in the new numbering.
+    /// (results would change in the last digits without it). The states
+    /// move with the cell lists, which are rebuilt in the new numbering, and
+    /// each [`Sched`] line moves whole: of it only the collapse watch
+    /// survives a rebuild (the predictions are redone next), but one 64-byte
+    /// copy per disk is simpler than gathering the watch apart.
     fn renumber_by_cell(&mut self) {
         let n = self.sched.len();
         let cells = self.grid.nx * self.grid.ny;
