@@ -378,8 +378,8 @@ impl Prediction<'_> {
         let paper = Prediction { route: Route::Paper, exact: None, ..self.clone() };
         let printed = Prediction { route: Route::Printed, exact: None, ..self.clone() };
         // compare at a few eps: the expressions are polynomials of low degree in eps
-        [0.3, 0.55, 0.8].iter().any(|&e| {
-            let alpha = (1.0 - e * e as f64).sqrt();
+        [0.3_f64, 0.55, 0.8].iter().any(|&e| {
+            let alpha = (1.0 - e * e).sqrt();
             let (p, r) = (Prediction { alpha, eps: e, ..paper.clone() }, Prediction { alpha, eps: e, ..printed.clone() });
             let s = if q.needs_time() { Some(1.3) } else { None };
             match (p.value(q, s, &Conditions::default()), r.value(q, s, &Conditions::default())) {

@@ -14,6 +14,11 @@
 //! [`series`] and [`field`] make the same derivation run on numbers (`exact`)
 //! and on eps-series (`paper`).
 
+// The linear algebra indexes matrices by row and column, as the paper writes them.
+#![allow(clippy::needless_range_loop)]
+// `!(x > 0.0)` is meant: it rejects NaN along with the non-positive values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use thiserror::Error;
 
 mod api;

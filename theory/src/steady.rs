@@ -7,8 +7,8 @@ use crate::field::{C64, Field};
 /// Gamma(n/2) for a positive integer n (exact recursion).
 pub fn gamma_half(n: u32) -> f64 {
     assert!(n > 0);
-    let mut g = if n % 2 == 0 { 1.0 } else { std::f64::consts::PI.sqrt() };
-    let mut k = if n % 2 == 0 { 2 } else { 1 };
+    let mut g = if n.is_multiple_of(2) { 1.0 } else { std::f64::consts::PI.sqrt() };
+    let mut k = if n.is_multiple_of(2) { 2 } else { 1 };
     while k < n {
         g *= k as f64 / 2.0;
         k += 2;

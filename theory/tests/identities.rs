@@ -1,5 +1,8 @@
 //! Identities and limits that make the numbers trustworthy (issue 2, sec. 3).
 
+// Matrices and vectors are indexed by component, as the paper writes them.
+#![allow(clippy::needless_range_loop)]
+
 use theory::correlations::solve_eq1_eq6;
 use theory::field::Field;
 use theory::series::Series;

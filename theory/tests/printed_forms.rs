@@ -2,6 +2,9 @@
 //! Where the print is wrong the test asserts the corrected form and that the
 //! printed one differs (paper/errata.md).
 
+// Matrices and vectors are indexed by component, as the paper writes them.
+#![allow(clippy::needless_range_loop)]
+
 use std::f64::consts::PI;
 use theory::collision::{collide, t_closed_form, t_quadrature};
 use theory::moments::{jr_moments, jr_moments_quadrature};
@@ -219,7 +222,8 @@ fn appendix_c_sigma_identities_d2() {
 
 #[test]
 fn bgmr04_t0_c1sq_c2sq_and_b_sigma_expansions() {
-    let pts: [((f64, f64), (f64, f64), f64); 3] =
+    type Point = (f64, f64);
+    let pts: [(Point, Point, f64); 3] =
         [((0.3, -0.8), (1.1, 0.5), 0.7), ((-1.2, 0.4), (0.2, -0.9), 0.45), ((0.9, 1.3), (-0.6, 0.1), 0.95)];
     for &(c1, c2, al) in &pts {
         let g = (c1.0 - c2.0, c1.1 - c2.1);

@@ -167,7 +167,7 @@ fn parse() -> Result<Args, String> {
             "--seed" => a.seed = v.parse().map_err(|e| format!("{k} {v}: {e}"))?,
             "--chunk" => {
                 a.chunk = f()?;
-                if !(a.chunk > 0.0) {
+                if a.chunk.is_nan() || a.chunk <= 0.0 {
                     return Err(format!("{k} {v}: must be a positive number of collisions per particle"));
                 }
             }
