@@ -156,13 +156,15 @@ pub mod prefetch {
     pub const CROSSING_CELLS: u8 = 4;
     /// A collision prefetches both disks' 3x3 blocks of cells first.
     pub const COLLISION_STENCILS: u8 = 8;
-    /// A crossing prefetches the queue slot it will be rescheduled into.
+    /// A crossing prefetches the queue slot it will be rescheduled into, and
+    /// a collision the slots of both disks' next crossings (before its scans).
     pub const QUEUE_SLOT: u8 = 16;
     /// A pipeline over disks whose events come several events later
     /// ([`super::super::queue::EventQueue::hinted_ahead`]): the queue hints
     /// their records; one pop later the sentinels of the cells their events
     /// will scan are prefetched; one pop later still, the first disk of
-    /// each of those cells ([`super::System::pipeline_step`]).
+    /// each of those cells ([`super::System::pipeline_step`]). For a
+    /// crossing it also prefetches the queue slot of the disk's next event.
     pub const PIPELINE: u8 = 32;
     pub const ALL: u8 = 63;
     /// What the pipeline does earlier: the walks name the disks due next
@@ -688,6 +690,24 @@ impl<Q: EventQueue> System<Q> {
         let (c, n) = if eta_first { (cy, g.ny) } else { (cx, g.nx) };
         let moved = CellGrid::step(c, n, up);
         let entered = if eta_first { (cx, moved) } else { (moved, cy) };
+        {
+            // the queue slot the crossing will reschedule k into, for the time
+            // known once it has crossed (as `cross` finds it, up to the scan):
+            // `cross` prefetches it too, but too late to hide a load from
+            // memory: the load that needs it had 10-12% of `perf`'s samples
+            // at N = 1e5, and 2% with this; 1.020x (`--prefetch-ab`, 500
+            // chunks of 0.1; a control 1.001x)
+            let t_cross = select(eta_first, b.exit[1], b.exit[0]);
+            let q = self.frame.stream(g.item(k), t_cross);
+            let shift = select(up & (c + 1 == n), -self.frame.l, select(!up & (c == 0), self.frame.l, 0.0));
+            let t_exit = if eta_first {
+                self.exit_eta_at(&Particle { eta: q.eta + shift, ..q }, moved, t_cross).0
+            } else {
+                self.exit_xi_at(&Particle { xi: q.xi + shift, ..q }, moved, t_cross).0
+            };
+            let other = select(eta_first, b.exit[0], b.exit[1]);
+            self.queue.prefetch_for(t_exit.min(other).min(b.coll_t));
+        }
         let [b0, b1, b2] = g.beyond(axis, entered, CellGrid::step(moved, n, up));
         // the entered cell's sentinel only: `insert_at` reads it but only
         // writes the first disk's record (staging that disk too: 0.99x)
@@ -903,19 +923,18 @@ impl<Q: EventQueue> System<Q> {
         best
     }
 
-    /// Full prediction for i (already streamed to `now`): earliest collision
-    /// over the 3x3 block and next cell crossing. Returns the event time.
+    /// Next cell crossings of i (already streamed to `now`) through its xi
+    /// and its eta walls.
     #[inline(always)]
-    fn predict(&mut self, i: usize) -> f64 {
-        let scan = self.scan_stencil(i);
-        self.predict_with(i, scan)
+    fn exits(&self, i: usize) -> [(f64, i8); 2] {
+        [self.exit_xi(i), self.exit_eta(i)]
     }
 
-    /// [`System::predict`] with the collision scan already done.
+    /// Stores i's prediction (already streamed to `now`): the earliest
+    /// collision found by a scan and its `exits`. Returns the event time.
     #[inline(always)]
-    fn predict_with(&mut self, i: usize, (best, partner, pc): (f64, u32, u32)) -> f64 {
-        let (tx, sx) = self.exit_xi(i);
-        let (ty, sy) = self.exit_eta(i);
+    fn predict_with(&mut self, i: usize, (best, partner, pc): (f64, u32, u32), exits: [(f64, i8); 2]) -> f64 {
+        let [(tx, sx), (ty, sy)] = exits;
         let pe = Pending { coll_t: best, partner, partner_count: pc, exit: [tx, ty] };
         self.sched[i].exit_side = [sx, sy];
         self.store(i, pe);
@@ -926,22 +945,30 @@ impl<Q: EventQueue> System<Q> {
     /// xi(tau) = xi + B tau - a v_y tau^2 is a parabola (see `ShearFrame::stream`).
     #[inline(always)]
     fn exit_xi(&self, i: usize) -> (f64, i8) {
+        self.exit_xi_at(self.grid.item(i), self.grid.coords_of(i).0, self.now)
+    }
+
+    /// [`System::exit_xi`] of a disk in state `q` at time `t` in cell column `cx`.
+    #[inline(always)]
+    fn exit_xi_at(&self, q: &Particle, cx: usize, t: f64) -> (f64, i8) {
         let g = &self.grid;
-        let q = g.item(i);
-        let (cx, _) = g.coords_of(i);
-        let b = q.vx - self.frame.gamma(self.now) * q.vy;
+        let b = q.vx - self.frame.gamma(t) * q.vy;
         let (tx, sx) = exit_time(q.xi, b, self.frame.a * q.vy, cx as f64 * g.wx, (cx + 1) as f64 * g.wx);
-        (self.now + tx, sx)
+        (t + tx, sx)
     }
 
     /// Next exit of i (at `now`) through the eta walls: a straight line.
     #[inline(always)]
     fn exit_eta(&self, i: usize) -> (f64, i8) {
+        self.exit_eta_at(self.grid.item(i), self.grid.coords_of(i).1, self.now)
+    }
+
+    /// [`System::exit_eta`] of a disk in state `q` at time `t` in cell row `cy`.
+    #[inline(always)]
+    fn exit_eta_at(&self, q: &Particle, cy: usize, t: f64) -> (f64, i8) {
         let g = &self.grid;
-        let q = g.item(i);
-        let (_, cy) = g.coords_of(i);
         let (ty, sy) = exit_time_linear(q.eta, q.vy, cy as f64 * g.wy, (cy + 1) as f64 * g.wy);
-        (self.now + ty, sy)
+        (t + ty, sy)
     }
 
     #[inline(always)]
@@ -990,11 +1017,24 @@ impl<Q: EventQueue> System<Q> {
             }
             b.last = t;
         }
+        // the exits first: they need no memory, and the queue slots they name
+        // (most often the new events' slots: a collision is rarely followed
+        // by another before a crossing) are then prefetched during the scans
+        let (ei, ej) = (self.exits(i), self.exits(j));
+        if self.prefetch & prefetch::QUEUE_SLOT != 0 {
+            // 1.015x at N = 1e5, 1.005x at 2e4 (`--prefetch-ab`, 500 chunks)
+            for [(tx, _), (ty, _)] in [ei, ej] {
+                self.queue.prefetch_for(tx.min(ty));
+            }
+        }
         let (ti, tj) = if self.grid.cell_of(i) == self.grid.cell_of(j) {
             let [si, sj] = self.scan_stencil_pair(i, j);
-            (self.predict_with(i, si), self.predict_with(j, sj))
+            (self.predict_with(i, si, ei), self.predict_with(j, sj, ej))
         } else {
-            (self.predict(i), self.predict(j))
+            let si = self.scan_stencil(i);
+            let ti = self.predict_with(i, si, ei);
+            let sj = self.scan_stencil(j);
+            (ti, self.predict_with(j, sj, ej))
         };
         self.queue.set(i, ti);
         self.queue.set(j, tj);

@@ -239,7 +239,17 @@ impl EventQueue for CalendarQueue {
 
     #[inline(always)]
     fn hinted_ahead(&self) -> [usize; 2] {
-        self.walk.map(|w| select(w < self.n, w, usize::MAX))
+        // One 8-byte load per entry, as `min_hinting` stored them: the
+        // compiler's 16-byte load of both could not take its data from those
+        // two stores and waited for them to reach the cache, behind every
+        // older store in the buffer, some of them to lines still in memory.
+        let w = |j: usize| {
+            // SAFETY: a read of an initialized field through a reference;
+            // volatile only keeps the two reads apart
+            let w = unsafe { std::ptr::read_volatile(&self.walk[j]) };
+            select(w < self.n, w, usize::MAX)
+        };
+        [w(0), w(1)]
     }
 
     /// The sentinel of the bucket for `t` (the list that `set` links into).
