@@ -48,7 +48,8 @@
 //! the queue slots and cells that an event will need (1.10x more at 1e5; see
 //! `sim::edmd::prefetch`), and from 1e5 disks on a pipeline that prefetches
 //! the cells and their first disks for events several events ahead (1.13-1.15x
-//! more at 1e5, 1.25x at 2e5); the queue's nodes are 16 bytes (1.06x at
+//! more at 1e5, 1.25x at 2e5; 1.10x at 1e5 over all the others once a stall
+//! of its own was removed, see `PIPELINE_MIN_N`); the queue's nodes are 16 bytes (1.06x at
 //! 1e5). `--prefetch-ab A,B` times two choices of those prefetches (bits of
 //! `sim::edmd::prefetch`) on one system, in turn, in chunks of `--chunk`
 //! collisions per particle, `--rounds` pairs of chunks: both see the same
@@ -587,6 +588,7 @@ mod tests {
     /// clock from 1 to 8 GHz (a loop folded away by the compiler would take
     /// about nothing; one with memory round trips would take more).
     #[test]
+    #[cfg_attr(debug_assertions, ignore = "times optimized code: an unoptimized chain goes through memory")]
     fn core_probe_times_a_dependent_chain() {
         let ns = core_step_ns(20_000_000);
         assert!((0.5..4.0).contains(&ns), "{ns} ns per step");

@@ -118,7 +118,15 @@ pub const PREFETCH_DEEP_MIN_N: usize = 10_000;
 /// gained 0.95-0.97x and 1.00x over the other prefetches at 1e5 where this
 /// one gained 1.06x in the same runs: with branches the CPU runs ahead on
 /// the predicted path and issues the next prefetches before the loads that
-/// decide them arrive.
+/// decide them arrive. Until 2026-12-15 (later in the day) its read of the
+/// queue's walks (`hinted_ahead`) was one 16-byte load of two 8-byte
+/// fields just stored apart, a store the core cannot forward: the load
+/// waited until those stores reached the cache, behind every older store,
+/// some to lines still in memory, and `perf` put 9-12% of the samples at
+/// 1e5 there. Read as two 8-byte loads (and with the queue slots of the
+/// crossings it stages prefetched too), the pipeline gains 1.10x over all
+/// the other prefetches at 1e5 and 1.19x over the hints and queue slot
+/// alone (`--prefetch-ab 31,49` and `17,49`, 300 chunks of 0.1).
 pub const PIPELINE_MIN_N: usize = 100_000;
 
 /// The event loop's software prefetches, as bits (see
@@ -930,6 +938,39 @@ impl<Q: EventQueue> System<Q> {
         [self.exit_xi(i), self.exit_eta(i)]
     }
 
+    /// Full prediction for i (already streamed to `now`): earliest collision
+    /// over the 3x3 block and next cell crossing. Returns the event time.
+    #[inline(always)]
+    fn predict(&mut self, i: usize) -> f64 {
+        let scan = self.scan_stencil(i);
+        let exits = self.exits(i);
+        self.predict_with(i, scan, exits)
+    }
+
+    /// [`System::predict`] of both disks of a collision, with the exits
+    /// first: they need no memory, and the queue slots they name (most often
+    /// the new events' slots: a collision is rarely followed by another
+    /// before a crossing) are prefetched during the scans (1.015x at N =
+    /// 1e5, 1.005x at 2e4, `--prefetch-ab`, 500 chunks). Only with
+    /// [`prefetch::QUEUE_SLOT`]: holding the exits across the scans costs
+    /// about 50 instructions.
+    #[inline(always)]
+    fn predict_pair_exits_first(&mut self, i: usize, j: usize) -> (f64, f64) {
+        let (ei, ej) = (self.exits(i), self.exits(j));
+        for [(tx, _), (ty, _)] in [ei, ej] {
+            self.queue.prefetch_for(tx.min(ty));
+        }
+        if self.grid.cell_of(i) == self.grid.cell_of(j) {
+            let [si, sj] = self.scan_stencil_pair(i, j);
+            (self.predict_with(i, si, ei), self.predict_with(j, sj, ej))
+        } else {
+            let si = self.scan_stencil(i);
+            let ti = self.predict_with(i, si, ei);
+            let sj = self.scan_stencil(j);
+            (ti, self.predict_with(j, sj, ej))
+        }
+    }
+
     /// Stores i's prediction (already streamed to `now`): the earliest
     /// collision found by a scan and its `exits`. Returns the event time.
     #[inline(always)]
@@ -1017,24 +1058,14 @@ impl<Q: EventQueue> System<Q> {
             }
             b.last = t;
         }
-        // the exits first: they need no memory, and the queue slots they name
-        // (most often the new events' slots: a collision is rarely followed
-        // by another before a crossing) are then prefetched during the scans
-        let (ei, ej) = (self.exits(i), self.exits(j));
-        if self.prefetch & prefetch::QUEUE_SLOT != 0 {
-            // 1.015x at N = 1e5, 1.005x at 2e4 (`--prefetch-ab`, 500 chunks)
-            for [(tx, _), (ty, _)] in [ei, ej] {
-                self.queue.prefetch_for(tx.min(ty));
-            }
-        }
-        let (ti, tj) = if self.grid.cell_of(i) == self.grid.cell_of(j) {
+        let (ti, tj) = if self.prefetch & prefetch::QUEUE_SLOT != 0 {
+            self.predict_pair_exits_first(i, j)
+        } else if self.grid.cell_of(i) == self.grid.cell_of(j) {
             let [si, sj] = self.scan_stencil_pair(i, j);
+            let (ei, ej) = (self.exits(i), self.exits(j));
             (self.predict_with(i, si, ei), self.predict_with(j, sj, ej))
         } else {
-            let si = self.scan_stencil(i);
-            let ti = self.predict_with(i, si, ei);
-            let sj = self.scan_stencil(j);
-            (ti, self.predict_with(j, sj, ej))
+            (self.predict(i), self.predict(j))
         };
         self.queue.set(i, ti);
         self.queue.set(j, tj);
