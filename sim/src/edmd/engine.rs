@@ -703,11 +703,12 @@ impl<Q: EventQueue> System<Q> {
             // known once it has crossed (as `cross` finds it, up to the scan):
             // `cross` prefetches it too, but too late to hide a load from
             // memory: the load that needs it had 10-12% of `perf`'s samples
-            // at N = 1e5, and 2% with this; 1.020x (`--prefetch-ab`, 500
-            // chunks of 0.1; a control 1.001x)
+            // at N = 1e5, and 2% with this; 1.020x, measured as a prefetch
+            // bit of its own (`--prefetch-ab`, 500 chunks of 0.1; a control
+            // 1.001x)
             let t_cross = select(eta_first, b.exit[1], b.exit[0]);
             let q = self.frame.stream(g.item(k), t_cross);
-            let shift = select(up & (c + 1 == n), -self.frame.l, select(!up & (c == 0), self.frame.l, 0.0));
+            let shift = wrap_shift(c, n, up, self.frame.l);
             let t_exit = if eta_first {
                 self.exit_eta_at(&Particle { eta: q.eta + shift, ..q }, moved, t_cross).0
             } else {
@@ -1084,10 +1085,8 @@ impl<Q: EventQueue> System<Q> {
         let (cx, cy) = self.grid.coords_of(i);
         let (c, n) = if AXIS == 0 { (cx, nx) } else { (cy, ny) };
         let up = side > 0;
-        let wraps_up = up & (c + 1 == n);
-        let wraps_down = !up & (c == 0);
         let moved = CellGrid::step(c, n, up);
-        let shift = select(wraps_up, -l, select(wraps_down, l, 0.0));
+        let shift = wrap_shift(c, n, up, l);
         let (cx, cy) = if AXIS == 0 {
             q.xi += shift;
             (moved, cy)
@@ -1320,6 +1319,14 @@ fn rotate((ca, sa): (f64, f64), x: f64, terms: usize) -> (f64, f64) {
 #[inline(always)]
 fn pair_time(frame: &ShearFrame, now: f64, pi: &Particle, pj: &Particle, gamma: f64) -> f64 {
     contact_at(frame, now, pi, &frame.stream(pj, now), gamma)
+}
+
+/// The change of coordinate (-L, L or 0) of a disk that leaves column or row
+/// `c` of `n` upwards (`up`) or downwards: nonzero where it wraps round the
+/// torus.
+#[inline(always)]
+fn wrap_shift(c: usize, n: usize, up: bool, l: f64) -> f64 {
+    select(up & (c + 1 == n), -l, select(!up & (c == 0), l, 0.0))
 }
 
 /// Contact time (absolute) of two disks both at `now`.
