@@ -101,7 +101,14 @@ pub struct CalendarQueue {
 /// stages built on them finish before the events come (3 and 5 measured
 /// the same at N = 1e5, 2 less). With one walk instead of two, 60% of the
 /// events had been through the whole pipeline, and it gained 1.08-1.10x
-/// at 1e5 instead of 1.12-1.14x.
+/// at 1e5 instead of 1.12-1.14x. With two, the pipeline stages the disk
+/// of 86.5% of the events at 1e5 (counted exactly, with the staged event
+/// time: `--collisions-per-particle 6`, 4.05e6 pops); three and four walks,
+/// each over every third or fourth day, stage 95.7% with three but ran
+/// 0.94x (`scripts/bench-ab`, 40 rounds, a copy of the two-walk binary at
+/// 1.005). A guess, not measured: the events they add were scheduled
+/// only a few pops earlier, when their disks' lines were read, and those
+/// lines are still in the cache.
 const WALK_AHEAD_DAYS: i64 = 3;
 
 impl CalendarQueue {
