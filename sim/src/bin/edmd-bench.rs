@@ -61,9 +61,10 @@
 //! to a disk at a random place in memory. `scripts/instructions-per-collision`
 //! counts them with valgrind, the same on any host however busy: with the
 //! software prefetches off, 8442 at N = 500, 8429 at 2000, 8421 at 2e4 and
-//! 8408 at 1e5 (the prefetches add 213 at 500, 724 at 2e4 and 3211 at 1e5,
+//! 8408 at 1e5 (the prefetches add 213 at 500, 721 at 2e4 and 3457 at 1e5,
 //! where the pipeline runs and also computes the next exit of each crossing
-//! it stages, to prefetch its queue slot). The data references per collision are flat too (2176 at
+//! it stages, to prefetch its queue slot, and its walks ahead step without
+//! branches, hinting a cached disk when they have ended). The data references per collision are flat too (2176 at
 //! 500, 2177 at 1e5), but with a 2 MiB cache (this core's second level)
 //! cachegrind counts 0 misses per collision at 500 and 82 reads and 22
 //! writes at 1e5 (116 and 23 before a disk's state shared its line with its

@@ -639,7 +639,18 @@ impl<Q: EventQueue> System<Q> {
     /// One step of [`prefetch::PIPELINE`]: the first disks of the cells
     /// staged at the last pop (their sentinels have arrived since), then the
     /// sentinels of the cells of the disks hinted ahead at the last pop
-    /// (their records have arrived since).
+    /// (their records have arrived since). Its mispredicted branches
+    /// (valgrind's branch model at N = 2000, the pipeline forced on, per
+    /// collision): about 8 in the loop over the staged cells, whose length
+    /// varies, 7 in the test for an ended walk and 3.5 in `stage_cells`'s
+    /// choice of axis. Staging in fixed shapes (3 cells per walk, 6 more
+    /// for a 3x3 block) removed 6 of them but added 420 instructions, and
+    /// measured no faster at 1e5 (`scripts/bench-ab`, 30 rounds: 1.024x
+    /// against 1.030x without it, quartiles +-0.1). Keeping, at each event,
+    /// the exit that the disk's next crossing will compute, so that the
+    /// pipeline need not compute it and the crossing can reuse it (the same
+    /// bits), cost 1050 instructions per collision at N = 2000 and ran
+    /// 0.94x at 1e5 (`--prefetch-ab`, 200 chunks).
     #[inline(always)]
     fn pipeline_step(&mut self) {
         let g = &self.grid;

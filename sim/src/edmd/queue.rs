@@ -311,19 +311,25 @@ impl EventQueue for CalendarQueue {
                 for j in 0..2 * self.walk_ahead as usize {
                     let first = self.cur + WALK_AHEAD_DAYS;
                     let target = first + ((first & 1) != j as i64) as i64;
-                    let w = if self.walk_day[j] != target {
-                        self.walk_day[j] = target;
-                        self.node[self.n + ((target as usize) & self.mask)].next as usize
-                    } else if self.walk[j] < self.n {
-                        self.node[self.walk[j]].next as usize
-                    } else {
-                        self.walk[j]
-                    };
+                    // start the target day's list, step on, or stay at the
+                    // end (its sentinel), chosen without branches: at about
+                    // two entries a day each case is a coin toss (valgrind's
+                    // branch model at N = 2000, the pipeline forced on: 17.7
+                    // fewer mispredictions and 243 more instructions per
+                    // collision; at 1e5 1.012x and 1.017x, `--prefetch-ab`
+                    // with the choice as a temporary bit, 500 and 300
+                    // chunks of 0.1, the same bits twice 1.001x)
+                    let restart = self.walk_day[j] != target;
+                    let at = self.walk[j];
+                    let ended = !restart & (at >= self.n);
+                    let from = select(restart, self.n + ((target as usize) & self.mask), at);
+                    let w = select(ended, at, self.node[from].next as usize);
+                    self.walk_day[j] = target;
                     self.walk[j] = w;
-                    if w < self.n {
-                        crate::prefetch::prefetch(&self.node, w);
-                        hint(w);
-                    }
+                    // an ended walk hints disk 0 instead, whose lines are cached
+                    let w = select(w < self.n, w, 0);
+                    crate::prefetch::prefetch(&self.node, w);
+                    hint(w);
                 }
                 // the walks named the next bucket's entries days ago (hinting
                 // its first entry again as well: 0.99x at N = 1e5)
