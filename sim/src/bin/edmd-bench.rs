@@ -46,10 +46,10 @@
 //! The event loop also prefetches the records of the disks whose events come
 //! next (`EventQueue::min_hinting`: 1.09x at N = 1e5) and, from 1e4 disks on,
 //! the queue slots and cells that an event will need (1.10x more at 1e5; see
-//! `sim::edmd::prefetch`), and from 1e5 disks on a pipeline that prefetches
-//! the cells and their first disks for events several events ahead (1.13-1.15x
-//! more at 1e5, 1.25x at 2e5; 1.10x at 1e5 over all the others once a stall
-//! of its own was removed, see `PIPELINE_MIN_N`); the queue's nodes are 16 bytes (1.06x at
+//! `sim::edmd::prefetch`), and from 3e4 disks on a pipeline that prefetches
+//! the cells and their first disks for events several events ahead (1.20x
+//! more at 1e5 and 1.09x at 5e4 since the queue's walk ahead runs on from
+//! day to day, see `PIPELINE_MIN_N`); the queue's nodes are 16 bytes (1.06x at
 //! 1e5). `--prefetch-ab A,B` times two choices of those prefetches (bits of
 //! `sim::edmd::prefetch`) on one system, in turn, in chunks of `--chunk`
 //! collisions per particle, `--rounds` pairs of chunks: both see the same

@@ -127,7 +127,15 @@ pub const PREFETCH_DEEP_MIN_N: usize = 10_000;
 /// crossings it stages prefetched too), the pipeline gains 1.10x over all
 /// the other prefetches at 1e5 and 1.19x over the hints and queue slot
 /// alone (`--prefetch-ab 31,49` and `17,49`, 300 chunks of 0.1).
-pub const PIPELINE_MIN_N: usize = 100_000;
+/// The queue now feeds it from one walk that runs on from day to day,
+/// where two walks, one per parity of day, idled at the end of their days
+/// (`WALK_DAYS` in [`super::queue`]): the mispredictions it adds fell from
+/// 45 to 11.6 per collision (valgrind at N = 2000, the pipeline forced on,
+/// `--prefetch-ab 49,49` against `17,17`; it adds 2528 instructions), and
+/// against all the other prefetches it gains 1.200x at 1e5,
+/// 1.095x at 5e4, 1.085x at 4e4, 1.018x and 1.021x at 3e4 and 0.958x at
+/// 2e4 (`--prefetch-ab 31,49`, 300 chunks of 0.1): it now runs from 3e4 on.
+pub const PIPELINE_MIN_N: usize = 30_000;
 
 /// The event loop's software prefetches, as bits (see
 /// [`System::set_prefetch`]); each only hides memory latency. The pipeline
@@ -175,12 +183,12 @@ pub mod prefetch {
     /// crossing it also prefetches the queue slot of the disk's next event.
     pub const PIPELINE: u8 = 32;
     pub const ALL: u8 = 63;
-    /// What the pipeline does earlier: the walks name the disks due next
+    /// What the pipeline does earlier: the walk names the disks due next
     /// ([`HINTS_AHEAD`]) and it stages the cells of crossings and collisions
     /// ([`CROSSING_CELLS`], [`COLLISION_STENCILS`]). With the pipeline on,
     /// also issuing these measured 0.98x at N = 1e5 (`--prefetch-ab 63,49`:
     /// 1.017, 1.017, 1.020; 2e5: 1.006, 1.009), the lookahead alone 0.985x.
-    /// With the walks on, the queue does not hint the next bucket's first
+    /// With the walk on, the queue does not hint the next bucket's first
     /// entry either (so the lookahead does nothing), and a crossing's staged
     /// cells leave out the entered one, whose sentinel is still prefetched:
     /// together 1.010x at 1e5 (`--prefetch-ab 31,49`: 1.069-1.095 against
@@ -307,10 +315,10 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     virial: [f64; 3],
     /// Which software prefetches the loop issues ([`prefetch`] bits).
     prefetch: u8,
-    /// [`prefetch::PIPELINE`]: the disks hinted ahead at the last pop, and
+    /// [`prefetch::PIPELINE`]: the disk hinted ahead at the last pop, and
     /// the cells whose sentinels were prefetched at the last pop (`staged_len`).
-    ahead: [usize; 2],
-    staged: [u32; 18],
+    ahead: usize,
+    staged: [u32; 9],
     staged_len: usize,
     collisions_at_rebuild: u64,
     events_at_rebuild: u64,
@@ -391,8 +399,8 @@ impl<Q: EventQueue> System<Q> {
             max_overlap: 0.0,
             virial: [0.0; 3],
             prefetch: 0, // set below, with the queue's part
-            ahead: [usize::MAX; 2],
-            staged: [0; 18],
+            ahead: usize::MAX,
+            staged: [0; 9],
             staged_len: 0,
             collisions_at_rebuild: 0,
             events_at_rebuild: 0,
@@ -466,7 +474,7 @@ impl<Q: EventQueue> System<Q> {
         self.prefetch = bits & prefetch::ALL;
         self.queue.set_lookahead(self.prefetch & prefetch::HINTS_AHEAD != 0);
         self.queue.set_walk_ahead(self.prefetch & prefetch::PIPELINE != 0);
-        (self.ahead, self.staged_len) = ([usize::MAX; 2], 0);
+        (self.ahead, self.staged_len) = (usize::MAX, 0);
     }
 
     pub fn cells(&self) -> (usize, usize) {
@@ -641,12 +649,13 @@ impl<Q: EventQueue> System<Q> {
     /// sentinels of the cells of the disks hinted ahead at the last pop
     /// (their records have arrived since). Its mispredicted branches
     /// (valgrind's branch model at N = 2000, the pipeline forced on, per
-    /// collision): about 8 in the loop over the staged cells, whose length
-    /// varies, 7 in the test for an ended walk and 3.5 in `stage_cells`'s
-    /// choice of axis. Staging in fixed shapes (3 cells per walk, 6 more
-    /// for a 3x3 block) removed 6 of them but added 420 instructions, and
-    /// measured no faster at 1e5 (`scripts/bench-ab`, 30 rounds: 1.024x
-    /// against 1.030x without it, quartiles +-0.1). Keeping, at each event,
+    /// collision): 3.8 in `stage_cells`'s choice of axis, 2.3 in the loop
+    /// over the staged cells, whose length varies, and 1.1 in its choice of
+    /// collision or crossing. With the two walks that fed it before (see
+    /// `PIPELINE_MIN_N`), staging in fixed shapes (3 cells per walk, 6 more
+    /// for a 3x3 block) removed 6 of the 8 then in that loop but added 420
+    /// instructions, and measured no faster at 1e5 (`scripts/bench-ab`, 30
+    /// rounds: 1.024x against 1.030x without it, quartiles +-0.1). Keeping, at each event,
     /// the exit that the disk's next crossing will compute, so that the
     /// pipeline need not compute it and the crossing can reuse it (the same
     /// bits), cost 1050 instructions per collision at N = 2000 and ran
@@ -665,10 +674,8 @@ impl<Q: EventQueue> System<Q> {
         self.staged_len = 0;
         let ahead = self.ahead;
         self.ahead = self.queue.hinted_ahead();
-        for k in ahead {
-            if k < n {
-                self.stage_cells(k);
-            }
+        if ahead < n {
+            self.stage_cells(ahead);
         }
     }
 

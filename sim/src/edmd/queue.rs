@@ -20,7 +20,9 @@ pub trait EventQueue {
     fn min(&mut self) -> (usize, f64);
     /// [`EventQueue::min`], calling `hint` with particles whose events are
     /// due soon after it, so that the caller can prefetch their data. Hints
-    /// change nothing in the queue or in the order of events.
+    /// change nothing in the queue or in the order of events. (With
+    /// [`EventQueue::set_walk_ahead`], a walk standing at the end of a day's
+    /// list hints particle 0, whatever its time: it has no branch to skip.)
     #[inline(always)]
     fn min_hinting(&mut self, hint: impl FnMut(usize)) -> (usize, f64) {
         let _ = hint;
@@ -33,11 +35,11 @@ pub trait EventQueue {
         let _ = t;
     }
     /// After [`EventQueue::min_hinting`] with [`EventQueue::set_walk_ahead`]:
-    /// particles whose events come several events later and that it has
+    /// a particle whose event comes several events later and that it has
     /// just hinted (usize::MAX for none). A guess for prefetching only.
     #[inline(always)]
-    fn hinted_ahead(&self) -> [usize; 2] {
-        [usize::MAX; 2]
+    fn hinted_ahead(&self) -> usize {
+        usize::MAX
     }
     /// Walk and hint the lists of buckets a few days ahead
     /// ([`EventQueue::hinted_ahead`]), if the queue can.
@@ -85,31 +87,39 @@ pub struct CalendarQueue {
     finite: usize,
     /// Hint the second entry of the next bucket too.
     lookahead: bool,
-    /// [`EventQueue::set_walk_ahead`]: two walks over the lists of the
-    /// buckets [`WALK_AHEAD_DAYS`] and one more day ahead of the current one,
-    /// one for the even and one for the odd day, one entry per pop each
-    /// (the node of the entry reached at one pop is prefetched then and read
-    /// at the next); `walk` holds the entries reached at the last pop (or
-    /// the sentinel that ended a walk).
+    /// [`EventQueue::set_walk_ahead`]: one walk over the buckets' lists,
+    /// day after day, some days ahead of the current one ([`WALK_DAYS`]), one
+    /// entry per pop (the node of the entry reached at one pop is prefetched
+    /// then and read at the next). `walk` is the entry reached, or the
+    /// sentinel of `walk_day` once that day's list is done; `walk_out` the
+    /// entry named at the last pop (usize::MAX for none).
     walk_ahead: bool,
-    walk_day: [i64; 2],
-    walk: [usize; 2],
+    walk_day: i64,
+    walk: usize,
+    walk_out: usize,
 }
 
-/// How far ahead, in calendar days (about two events each), the walks of
-/// [`EventQueue::set_walk_ahead`] run: far enough that the prefetching
-/// stages built on them finish before the events come (3 and 5 measured
-/// the same at N = 1e5, 2 less). With one walk instead of two, 60% of the
-/// events had been through the whole pipeline, and it gained 1.08-1.10x
-/// at 1e5 instead of 1.12-1.14x. With two, the pipeline stages the disk
-/// of 86.5% of the events at 1e5 (counted exactly, with the staged event
-/// time: `--collisions-per-particle 6`, 4.05e6 pops); three and four walks,
-/// each over every third or fourth day, stage 95.7% with three but ran
-/// 0.94x (`scripts/bench-ab`, 40 rounds, a copy of the two-walk binary at
-/// 1.005). A guess, not measured: the events they add were scheduled
-/// only a few pops earlier, when their disks' lines were read, and those
-/// lines are still in the cache.
-const WALK_AHEAD_DAYS: i64 = 3;
+/// The walk of [`EventQueue::set_walk_ahead`], in calendar days (about two
+/// events, so about two pops, each) ahead of the current one: it starts
+/// `WALK_DAYS.1` ahead, starts there again when it has fallen to less than
+/// `WALK_DAYS.0` ahead, and waits while it is more than `WALK_DAYS.2` ahead.
+/// It sees each day's list a few days before the day comes, so the entries
+/// that events add later are not named, but it runs about as fast as the
+/// pops, and rarely waits or jumps: its branches are then predictable.
+/// Against two walks, one over the even and one over the odd days, each
+/// idle at the end of its day's list and restarted when the day changed
+/// (which took both cases as coin tosses, though without branches): 20
+/// fewer mispredictions and 174 fewer instructions per collision at N =
+/// 2000 with the pipeline forced on (valgrind), and at N = 1e5 1.066x with
+/// days (2, 3, 5), 1.074x and 1.075x with (1, 3, 5), 1.08-1.10x for
+/// (1, 3..8, 6..16) and 1.093x with these (`--prefetch-ab`, 300 chunks of
+/// 0.1, the choice a temporary bit). In a synthetic test
+/// (`walks_ahead_name_events_several_pops_early`) one walk named the
+/// events of 99.2% of the pops two pops or more before they came, the two
+/// 87.4%. Earlier, the two walks had gained 1.12-1.14x at 1e5 where one
+/// walk over a single day, idle at its end, gained 1.08-1.10x (60% of the
+/// events staged), and three and four walks ran 0.94x.
+const WALK_DAYS: (i64, i64, i64) = (1, 6, 12);
 
 impl CalendarQueue {
     /// Sentinel of the list of particles with no finite time.
@@ -164,6 +174,44 @@ impl CalendarQueue {
         self.n + ((self.key(t).max(self.cur) as usize) & self.mask)
     }
 
+    /// One step of the walk ahead ([`WALK_DAYS`]), without branches: on
+    /// along the day's list; from its end, to the first entry of the next
+    /// day, or of the day after when the next is empty; back to the start
+    /// when it has fallen behind; nowhere while it is too far ahead. Names
+    /// and hints the entry reached (hints particle 0, cached, at a sentinel
+    /// or while waiting; names nothing then).
+    #[inline(always)]
+    fn step_walk(&mut self, hint: &mut impl FnMut(usize)) {
+        let n = self.n;
+        let (min_days, start_days, max_days) = WALK_DAYS;
+        let sentinel = |d: i64| n + ((d as usize) & self.mask);
+        let (day, at) = (self.walk_day, self.walk);
+        // at a sentinel the day is done (its `next` is the list's first
+        // entry again); its node was prefetched at the last pop otherwise
+        let next = select(at >= n, at, self.node[at].next as usize);
+        let first = self.node[sentinel(day + 1)].next as usize;
+        let second = self.node[sentinel(day + 2)].next as usize;
+        let (done, skip) = (next >= n, first >= n);
+        let w = select(done, select(skip, second, first), next);
+        let d = select(done, day + 1 + skip as i64, day);
+        let behind = d < self.cur + min_days;
+        let start = self.cur + start_days;
+        let w = select(behind, self.node[sentinel(start)].next as usize, w);
+        let d = select(behind, start, d);
+        let wait = day > self.cur + max_days;
+        let (w, d) = (select(wait, at, w), select(wait, day, d));
+        (self.walk, self.walk_day) = (w, d);
+        self.walk_out = select((w < n) & !wait, w, usize::MAX);
+        let h = select(w < n, w, 0);
+        crate::prefetch::prefetch(&self.node, h);
+        hint(h);
+    }
+
+    /// Puts the walk at a sentinel, far behind: its next step starts it.
+    fn reset_walk(&mut self) {
+        (self.walk_day, self.walk, self.walk_out) = (i64::MIN / 2, self.n, usize::MAX);
+    }
+
     /// Empties every list and resets the sentinels.
     fn clear(&mut self) {
         for (s, nd) in self.node.iter_mut().enumerate().skip(self.n) {
@@ -188,8 +236,9 @@ impl EventQueue for CalendarQueue {
             finite: 0,
             lookahead: false,
             walk_ahead: false,
-            walk_day: [i64::MIN; 2],
-            walk: [usize::MAX; 2],
+            walk_day: 0,
+            walk: 0,
+            walk_out: usize::MAX,
         };
         q.clear();
         for i in 0..n {
@@ -216,6 +265,9 @@ impl EventQueue for CalendarQueue {
         for (i, &t) in times.iter().enumerate() {
             self.link(i, t);
         }
+        // the days are counted anew (a rebased clock, a new width): a walk
+        // left where it was could wait for a day that never comes
+        self.reset_walk();
     }
 
     // always inlined: one call per event, and the event loop's AVX-512
@@ -241,22 +293,17 @@ impl EventQueue for CalendarQueue {
 
     fn set_walk_ahead(&mut self, on: bool) {
         self.walk_ahead = on;
-        (self.walk_day, self.walk) = ([i64::MIN; 2], [usize::MAX; 2]);
+        self.reset_walk();
     }
 
+    /// (When there were two walks, the compiler read both entries as one
+    /// 16-byte load, which could not take its data from `min_hinting`'s two
+    /// 8-byte stores and waited for them to reach the cache, behind older
+    /// stores to lines still in memory: 8.6-12.4% of `perf`'s samples at
+    /// N = 1e5. One 8-byte load of one 8-byte store is forwarded.)
     #[inline(always)]
-    fn hinted_ahead(&self) -> [usize; 2] {
-        // One 8-byte load per entry, as `min_hinting` stored them: the
-        // compiler's 16-byte load of both could not take its data from those
-        // two stores and waited for them to reach the cache, behind every
-        // older store in the buffer, some of them to lines still in memory.
-        let w = |j: usize| {
-            // SAFETY: a read of an initialized field through a reference;
-            // volatile only keeps the two reads apart
-            let w = unsafe { std::ptr::read_volatile(&self.walk[j]) };
-            select(w < self.n, w, usize::MAX)
-        };
-        [w(0), w(1)]
+    fn hinted_ahead(&self) -> usize {
+        self.walk_out
     }
 
     /// The sentinel of the bucket for `t` (the list that `set` links into).
@@ -306,32 +353,10 @@ impl EventQueue for CalendarQueue {
             }
             if best != s {
                 let next = self.node[self.n + (((self.cur + 1) as usize) & self.mask)].next as usize;
-                // one more entry of each bucket walked ahead: its
-                // node was prefetched at the last pop
-                for j in 0..2 * self.walk_ahead as usize {
-                    let first = self.cur + WALK_AHEAD_DAYS;
-                    let target = first + ((first & 1) != j as i64) as i64;
-                    // start the target day's list, step on, or stay at the
-                    // end (its sentinel), chosen without branches: at about
-                    // two entries a day each case is a coin toss (valgrind's
-                    // branch model at N = 2000, the pipeline forced on: 17.7
-                    // fewer mispredictions and 243 more instructions per
-                    // collision; at 1e5 1.012x and 1.017x, `--prefetch-ab`
-                    // with the choice as a temporary bit, 500 and 300
-                    // chunks of 0.1, the same bits twice 1.001x)
-                    let restart = self.walk_day[j] != target;
-                    let at = self.walk[j];
-                    let ended = !restart & (at >= self.n);
-                    let from = select(restart, self.n + ((target as usize) & self.mask), at);
-                    let w = select(ended, at, self.node[from].next as usize);
-                    self.walk_day[j] = target;
-                    self.walk[j] = w;
-                    // an ended walk hints disk 0 instead, whose lines are cached
-                    let w = select(w < self.n, w, 0);
-                    crate::prefetch::prefetch(&self.node, w);
-                    hint(w);
+                if self.walk_ahead {
+                    self.step_walk(&mut hint);
                 }
-                // the walks named the next bucket's entries days ago (hinting
+                // the walk named the next bucket's entries days ago (hinting
                 // its first entry again as well: 0.99x at N = 1e5)
                 if next < self.n && !self.walk_ahead {
                     crate::prefetch::prefetch(&self.node, next);
@@ -463,10 +488,11 @@ mod tests {
         assert!(foreseen > 0.5, "next event hinted at {foreseen:.3} of the pops");
     }
 
-    /// The walks ahead ([`EventQueue::set_walk_ahead`]) change no pop, name
-    /// only queued particles whose events are still to come, most of them
-    /// due 3 or 4 days on, and reach most events some pops before they come:
-    /// what the engine's pipeline needs to be worth its cost.
+    /// The walk ahead ([`EventQueue::set_walk_ahead`]) changes no pop, names
+    /// only queued particles whose events are still to come, nearly all of
+    /// them due within its window of days, and reaches most events some pops
+    /// before they come: what the engine's pipeline needs to be worth its
+    /// cost.
     #[test]
     fn walks_ahead_name_events_several_pops_early() {
         let n = 2000;
@@ -479,21 +505,21 @@ mod tests {
         let mut plain = q.clone();
         q.set_walk_ahead(true);
         let (steps, mut in_window, mut named, mut early) = (20_000, 0usize, 0usize, 0usize);
-        let mut recent: Vec<[usize; 2]> = Vec::new();
+        let mut recent: Vec<usize> = Vec::new();
+        let (min_days, _, max_days) = WALK_DAYS;
         for _ in 0..steps {
             let (i, t) = q.min_hinting(|_| {});
             assert_eq!(plain.min(), (i, t));
             // named at least two pops before: in time for the pipeline's stages
-            early += recent.iter().rev().skip(1).any(|a| a.contains(&i)) as usize;
-            for k in q.hinted_ahead() {
-                if k != usize::MAX {
-                    assert!(k < n && times[k] >= t);
-                    named += 1;
-                    in_window += matches!(q.key(times[k]) - q.cur, 3 | 4) as usize;
-                }
+            early += recent.iter().rev().skip(1).any(|&a| a == i) as usize;
+            let k = q.hinted_ahead();
+            if k != usize::MAX {
+                assert!(k < n && times[k] >= t);
+                named += 1;
+                in_window += (min_days..=max_days + 2).contains(&(q.key(times[k]) - q.cur)) as usize;
             }
-            recent.push(q.hinted_ahead());
-            if recent.len() > 32 {
+            recent.push(k);
+            if recent.len() > 64 {
                 recent.remove(0);
             }
             let nt = t + rnd() * 2.0 * n as f64;
@@ -504,10 +530,39 @@ mod tests {
         let (in_window, early) = (in_window as f64 / named as f64, early as f64 / steps as f64);
         assert!(named > steps / 2, "{named} entries named in {steps} pops");
         eprintln!(
-            "walks ahead: {named} named in {steps} pops, {in_window:.3} due 3 or 4 days on, {early:.3} of pops named early"
+            "walk ahead: {named} named in {steps} pops, {in_window:.3} due {min_days} to {} days on, {early:.3} of pops named early",
+            max_days + 2
         );
-        assert!(in_window > 0.9, "{in_window:.3} of the named entries due 3 or 4 days on");
-        assert!(early > 0.5, "{early:.3} of the pops named two or more pops before");
+        assert!(in_window > 0.9, "{in_window:.3} of the named entries in the walk's window of days");
+        assert!(early > 0.9, "{early:.3} of the pops named two or more pops before");
+    }
+
+    /// A rebuild counts the days anew (here a clock rebased to 0 and
+    /// another width); the walk must go on naming entries after it.
+    #[test]
+    fn walk_ahead_goes_on_after_a_rebuild() {
+        let n = 2000;
+        let mut rnd = crate::edmd::test_uniform(7u64);
+        let mut times: Vec<f64> = (0..n).map(|_| 1000.0 + rnd() * n as f64).collect();
+        let mut q = CalendarQueue::with_capacity(n);
+        q.rebuild(&times, 1000.0, 1.0);
+        q.set_walk_ahead(true);
+        let mut named = |q: &mut CalendarQueue, times: &mut Vec<f64>| {
+            let mut count = 0usize;
+            for _ in 0..5000 {
+                let (i, t) = q.min_hinting(|_| {});
+                count += (q.hinted_ahead() != usize::MAX) as usize;
+                times[i] = t + rnd() * 2.0 * n as f64;
+                q.set(i, times[i]);
+            }
+            count
+        };
+        let before = named(&mut q, &mut times);
+        let now = times.iter().cloned().fold(f64::INFINITY, f64::min);
+        times.iter_mut().for_each(|t| *t -= now);
+        q.rebuild(&times, 0.0, 0.7);
+        let after = named(&mut q, &mut times);
+        assert!(before > 4500 && after > 4500, "named in 5000 pops: {before} before the rebuild, {after} after");
     }
 
     #[test]
