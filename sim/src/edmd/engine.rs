@@ -130,7 +130,7 @@ pub const PREFETCH_DEEP_MIN_N: usize = 10_000;
 /// The queue now feeds it from one walk that runs on from day to day,
 /// where two walks, one per parity of day, idled at the end of their days
 /// (`WALK_DAYS` in [`super::queue`]): the mispredictions it adds fell from
-/// 45 to 11.6 per collision (valgrind at N = 2000, the pipeline forced on,
+/// 50 to 11.6 per collision (valgrind at N = 2000, the pipeline forced on,
 /// `--prefetch-ab 49,49` against `17,17`; it adds 2528 instructions), and
 /// against all the other prefetches it gains 1.200x at 1e5,
 /// 1.095x at 5e4, 1.085x at 4e4, 1.018x and 1.021x at 3e4 and 0.958x at
@@ -692,6 +692,8 @@ impl<Q: EventQueue> System<Q> {
     /// 3x3 block, from its list record (0.96x).
     #[inline(always)]
     fn stage_cells(&mut self, k: usize) {
+        // one disk per pop: `staged` holds at most one 3x3 block
+        debug_assert_eq!(self.staged_len, 0);
         let b = self.sched[k];
         let (cx, cy) = self.grid.coords_of(k);
         let eta_first = b.exit[1] < b.exit[0];
@@ -1268,6 +1270,9 @@ impl<Q: EventQueue> System<Q> {
         self.now = 0.0;
         self.last_event_time = 0.0;
         self.renumber_by_cell();
+        // the disk hinted ahead was numbered before (the queue's walk
+        // starts again too)
+        (self.ahead, self.staged_len) = (usize::MAX, 0);
         self.predict_all();
         self.queue.rebuild(&self.times, 0.0, rate);
         self.next_remap = if a != 0.0 { (0.5 * a.signum() - self.frame.gamma0) / a } else { f64::INFINITY };

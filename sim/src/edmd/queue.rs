@@ -21,8 +21,9 @@ pub trait EventQueue {
     /// [`EventQueue::min`], calling `hint` with particles whose events are
     /// due soon after it, so that the caller can prefetch their data. Hints
     /// change nothing in the queue or in the order of events. (With
-    /// [`EventQueue::set_walk_ahead`], a walk standing at the end of a day's
-    /// list hints particle 0, whatever its time: it has no branch to skip.)
+    /// [`EventQueue::set_walk_ahead`] the walk's hint may be any particle:
+    /// one due days on, in a later year or never, or particle 0 while the
+    /// walk stands on a sentinel, which has no branch to skip it.)
     #[inline(always)]
     fn min_hinting(&mut self, hint: impl FnMut(usize)) -> (usize, f64) {
         let _ = hint;
@@ -108,14 +109,15 @@ pub struct CalendarQueue {
 /// pops, and rarely waits or jumps: its branches are then predictable.
 /// Against two walks, one over the even and one over the odd days, each
 /// idle at the end of its day's list and restarted when the day changed
-/// (which took both cases as coin tosses, though without branches): 20
-/// fewer mispredictions and 174 fewer instructions per collision at N =
+/// (which took both cases as coin tosses), as they were just before, when
+/// their steps were already chosen without branches: 20 fewer
+/// mispredictions and 174 fewer instructions per collision at N =
 /// 2000 with the pipeline forced on (valgrind), and at N = 1e5 1.066x with
 /// days (2, 3, 5), 1.074x and 1.075x with (1, 3, 5), 1.08-1.10x for
 /// (1, 3..8, 6..16) and 1.093x with these (`--prefetch-ab`, 300 chunks of
 /// 0.1, the choice a temporary bit). In a synthetic test
 /// (`walks_ahead_name_events_several_pops_early`) one walk named the
-/// events of 99.2% of the pops two pops or more before they came, the two
+/// events of 99.2% of the pops two to 31 pops before they came, the two
 /// 87.4%. Earlier, the two walks had gained 1.12-1.14x at 1e5 where one
 /// walk over a single day, idle at its end, gained 1.08-1.10x (60% of the
 /// events staged), and three and four walks ran 0.94x.
@@ -178,8 +180,9 @@ impl CalendarQueue {
     /// along the day's list; from its end, to the first entry of the next
     /// day, or of the day after when the next is empty; back to the start
     /// when it has fallen behind; nowhere while it is too far ahead. Names
-    /// and hints the entry reached (hints particle 0, cached, at a sentinel
-    /// or while waiting; names nothing then).
+    /// and hints the entry reached; names nothing while waiting (and hints
+    /// the entry it stands on again) or standing on a sentinel (after two
+    /// empty days, or a restart on an empty day: hints particle 0, cached).
     #[inline(always)]
     fn step_walk(&mut self, hint: &mut impl FnMut(usize)) {
         let n = self.n;
@@ -240,6 +243,7 @@ impl EventQueue for CalendarQueue {
             walk: 0,
             walk_out: usize::MAX,
         };
+        q.reset_walk();
         q.clear();
         for i in 0..n {
             let s = q.never();
@@ -325,7 +329,7 @@ impl EventQueue for CalendarQueue {
     /// next bucket is empty added nothing measurable: the lookahead gained
     /// 1.015-1.019x with it, 1.012-1.017x without).
     /// Walking the next bucket's whole list to cover more was measured
-    /// slower: its nodes are themselves cache misses. With the walks on
+    /// slower: its nodes are themselves cache misses. With the walk on
     /// ([`EventQueue::set_walk_ahead`]) the hints of the current bucket's
     /// entries still pay: leaving them out measured 0.98x at N = 1e5.
     #[inline(always)]
@@ -504,7 +508,7 @@ mod tests {
         q.rebuild(&times, 0.0, 1.0);
         let mut plain = q.clone();
         q.set_walk_ahead(true);
-        let (steps, mut in_window, mut named, mut early) = (20_000, 0usize, 0usize, 0usize);
+        let (steps, mut in_window, mut named, mut early, mut on_day) = (20_000, 0usize, 0usize, 0usize, 0usize);
         let mut recent: Vec<usize> = Vec::new();
         let (min_days, _, max_days) = WALK_DAYS;
         for _ in 0..steps {
@@ -514,8 +518,11 @@ mod tests {
             early += recent.iter().rev().skip(1).any(|&a| a == i) as usize;
             let k = q.hinted_ahead();
             if k != usize::MAX {
-                assert!(k < n && times[k] >= t);
+                assert!(k < n, "named {k} of {n}");
                 named += 1;
+                // the walk's day is the day of the list it walks (but for
+                // an entry moved to another list since it reached it)
+                on_day += (q.key(times[k]).max(q.cur) == q.walk_day) as usize;
                 in_window += (min_days..=max_days + 2).contains(&(q.key(times[k]) - q.cur)) as usize;
             }
             recent.push(k);
@@ -528,6 +535,8 @@ mod tests {
             plain.set(i, nt);
         }
         let (in_window, early) = (in_window as f64 / named as f64, early as f64 / steps as f64);
+        let on_day = on_day as f64 / named as f64;
+        assert!(on_day > 0.99, "{on_day:.4} of the named entries on the walk's day");
         assert!(named > steps / 2, "{named} entries named in {steps} pops");
         eprintln!(
             "walk ahead: {named} named in {steps} pops, {in_window:.3} due {min_days} to {} days on, {early:.3} of pops named early",
