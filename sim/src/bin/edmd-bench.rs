@@ -56,15 +56,22 @@
 //! state and the same moment of a noisy host, so the median ratio is good to
 //! about 0.5% with 500 rounds (a binary against a copy of itself through
 //! `scripts/bench-ab` is good to 3-5% with 30). Even so the cost per
-//! collision grows about 2.1-2.3x from N = 2000 to 1e5 while the instructions
-//! per collision stay flat: events are taken in time order, so each belongs
-//! to a disk at a random place in memory. `scripts/instructions-per-collision`
+//! collision grows while the instructions per collision stay flat: events
+//! are taken in time order, so each belongs to a disk at a random place in
+//! memory. From N = 500 to 1e5 it grew 1.61-1.67x (log N: 1.85x) in four
+//! paired runs of 40 rounds on 2026-12-15 (`BENCH_AB_ROWS=F scripts/bench-ab
+//! 40` over this binary with `--warmup 2` and `--n 100000
+//! --collisions-per-particle 6` or `--n 500 --collisions-per-particle
+//! 200`; the median over rounds of the ratio), where
+//! the build before the queue's walk ahead ran on from day to day grew
+//! 1.82-1.88x in the same rounds (and 2.1-2.3x from 2000 to 1e5 before the
+//! prefetch pipeline). `scripts/instructions-per-collision`
 //! counts them with valgrind, the same on any host however busy: with the
-//! software prefetches off, 8442 at N = 500, 8429 at 2000, 8421 at 2e4 and
-//! 8408 at 1e5 (the prefetches add 213 at 500, 721 at 2e4 and 3457 at 1e5,
-//! where the pipeline runs and also computes the next exit of each crossing
-//! it stages, to prefetch its queue slot, and its walks ahead step without
-//! branches, hinting a cached disk when they have ended). The data references per collision are flat too (2176 at
+//! software prefetches off, 8510 at N = 500, 8498 at 2000, 8490 at 2e4 and
+//! 8477 at 1e5 (the prefetches add 165 at 500, 681 at 2e4 and 3290 at 1e5,
+//! where the pipeline runs, fed by the queue's walk ahead, and also
+//! computes the next exit of each crossing it stages, to prefetch its
+//! queue slot). The data references per collision are flat too (2176 at
 //! 500, 2177 at 1e5), but with a 2 MiB cache (this core's second level)
 //! cachegrind counts 0 misses per collision at 500 and 82 reads and 22
 //! writes at 1e5 (116 and 23 before a disk's state shared its line with its
