@@ -653,9 +653,10 @@ impl<Q: EventQueue> System<Q> {
     /// over the staged cells, whose length varies, and 1.1 in its choice of
     /// collision or crossing. With the two walks that fed it before (see
     /// `PIPELINE_MIN_N`), staging in fixed shapes (3 cells per walk, 6 more
-    /// for a 3x3 block) removed 6 of the 8 then in that loop but added 420
-    /// instructions, and measured no faster at 1e5 (`scripts/bench-ab`, 30
-    /// rounds: 1.024x against 1.030x without it, quartiles +-0.1). Keeping, at each event,
+    /// for a 3x3 block) removed 6.7 of the 9 then in that loop but added
+    /// 463 instructions, and measured no faster at 1e5 (`scripts/bench-ab`,
+    /// 30 rounds: 1.024x against 1.030x without it, quartiles +-0.1).
+    /// Keeping, at each event,
     /// the exit that the disk's next crossing will compute, so that the
     /// pipeline need not compute it and the crossing can reuse it (the same
     /// bits), cost 1050 instructions per collision at N = 2000 and ran
