@@ -474,6 +474,12 @@ impl<Q: EventQueue> System<Q> {
         self.prefetch = bits & prefetch::ALL;
         self.queue.set_lookahead(self.prefetch & prefetch::HINTS_AHEAD != 0);
         self.queue.set_walk_ahead(self.prefetch & prefetch::PIPELINE != 0);
+        self.clear_pipeline();
+    }
+
+    /// Forgets what [`prefetch::PIPELINE`] has staged (after a change of
+    /// the prefetch choice or of the disks' numbering).
+    fn clear_pipeline(&mut self) {
         (self.ahead, self.staged_len) = (usize::MAX, 0);
     }
 
@@ -1273,7 +1279,7 @@ impl<Q: EventQueue> System<Q> {
         self.renumber_by_cell();
         // the disk hinted ahead was numbered before (the queue's walk
         // starts again too)
-        (self.ahead, self.staged_len) = (usize::MAX, 0);
+        self.clear_pipeline();
         self.predict_all();
         self.queue.rebuild(&self.times, 0.0, rate);
         self.next_remap = if a != 0.0 { (0.5 * a.signum() - self.frame.gamma0) / a } else { f64::INFINITY };

@@ -170,10 +170,17 @@ impl CalendarQueue {
         (t * self.inv_width) as i64
     }
 
+    /// The sentinel of the bucket of calendar day `day` (days a year apart
+    /// share it).
+    #[inline(always)]
+    fn sentinel_of_day(&self, day: i64) -> usize {
+        self.n + ((day as usize) & self.mask)
+    }
+
     /// The sentinel of the bucket for finite time `t`.
     #[inline(always)]
     fn bucket_of(&self, t: f64) -> usize {
-        self.n + ((self.key(t).max(self.cur) as usize) & self.mask)
+        self.sentinel_of_day(self.key(t).max(self.cur))
     }
 
     /// One step of the walk ahead ([`WALK_DAYS`]), without branches: on
@@ -187,19 +194,18 @@ impl CalendarQueue {
     fn step_walk(&mut self, hint: &mut impl FnMut(usize)) {
         let n = self.n;
         let (min_days, start_days, max_days) = WALK_DAYS;
-        let sentinel = |d: i64| n + ((d as usize) & self.mask);
         let (day, at) = (self.walk_day, self.walk);
         // at a sentinel the day is done (its `next` is the list's first
         // entry again); its node was prefetched at the last pop otherwise
         let next = select(at >= n, at, self.node[at].next as usize);
-        let first = self.node[sentinel(day + 1)].next as usize;
-        let second = self.node[sentinel(day + 2)].next as usize;
+        let first = self.node[self.sentinel_of_day(day + 1)].next as usize;
+        let second = self.node[self.sentinel_of_day(day + 2)].next as usize;
         let (done, skip) = (next >= n, first >= n);
         let w = select(done, select(skip, second, first), next);
         let d = select(done, day + 1 + skip as i64, day);
         let behind = d < self.cur + min_days;
         let start = self.cur + start_days;
-        let w = select(behind, self.node[sentinel(start)].next as usize, w);
+        let w = select(behind, self.node[self.sentinel_of_day(start)].next as usize, w);
         let d = select(behind, start, d);
         let wait = day > self.cur + max_days;
         let (w, d) = (select(wait, at, w), select(wait, day, d));
@@ -339,7 +345,7 @@ impl EventQueue for CalendarQueue {
         }
         let mut scanned = 0usize;
         loop {
-            let s = self.n + ((self.cur as usize) & self.mask);
+            let s = self.sentinel_of_day(self.cur);
             let mut best = s;
             let mut bt = f64::INFINITY;
             // due: day <= cur, i.e. t * inv_width < cur + 1 (the same product
@@ -356,7 +362,7 @@ impl EventQueue for CalendarQueue {
                 k = nd.next as usize;
             }
             if best != s {
-                let next = self.node[self.n + (((self.cur + 1) as usize) & self.mask)].next as usize;
+                let next = self.node[self.sentinel_of_day(self.cur + 1)].next as usize;
                 if self.walk_ahead {
                     self.step_walk(&mut hint);
                 }
