@@ -97,6 +97,22 @@ impl ReducedQuantity {
     }
 }
 
+/// Collisions per particle per unit of s = t v_s n sigma in the measurement window, written for
+/// every (source, alpha) with T_s, v_s and the kinetic P_xy,s/(n T_s), P_yy,s/(n T_s) (the steady state).
+pub const COLLISION_RATE: &str = "nu_s";
+
+/// The correlation part C_ij = B_ij(0) - <b_i b_j|chi> of each B_ij(0) (eq. defB): (name, B_ij(0),
+/// the one-particle moment <b_i b_j|chi>). The names are `theory::Quantity`'s (eq. cij). Written for
+/// every (source, alpha), so that a gap in B_ij(0) splits into its one-particle and correlation parts.
+pub const CORRELATION_PARTS: [(&str, &str, &str); 6] = [
+    ("C22", "B22_0", "c4"),
+    ("C23", "B23_0", "c2cxcy"),
+    ("C24", "B24_0", "c2cy2"),
+    ("C33", "B33_0", "cx2cy2"),
+    ("C34", "B34_0", "cxcy3"),
+    ("C44", "B44_0", "cy4"),
+];
+
 /// Name of the diagnostic row written for every (source, alpha).
 pub const N_UNSTABLE: &str = "n_unstable";
 

@@ -23,7 +23,7 @@ use crate::cache::{self, TrajectoryState, trajectory_path};
 use crate::config::{ReducedSpec, RunDef, TimeAxis};
 use crate::quantity::{N_UNSTABLE, ReducedQuantity};
 use crate::simulate::{Job, rate_enhancement};
-use crate::table::{ReducedRow, TableError};
+use crate::table::{ReducedRow, ReplicateRow, TableError};
 use crate::trajectory_io::read_trajectory;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -125,6 +125,10 @@ pub struct JobReduction {
     pub two_time: Vec<(String, usize, f64, f64)>,
     #[serde(skip)]
     pub s_grid: Vec<f64>,
+    /// Jackknife replicates of `two_time`: `two_time_replicates[group][row]`, the estimate with
+    /// usable trajectory `group` left out.
+    #[serde(skip)]
+    pub two_time_replicates: Vec<Vec<f64>>,
     /// Collision-rate enhancement chi (Enskog axis = chi * s).
     pub chi: f64,
     pub transient: TransientCheck,
@@ -173,7 +177,14 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
             let (tr, _) = read_trajectory(&trajectory_path(&job.dir, index))?;
             let serr = |source| ReduceError::Stats { run: run.name.clone(), alpha, index, source };
             let moments: Vec<SampleMoments> = tr.samples.iter().map(|s| SampleMoments(s.moments.to_array())).collect();
-            let one = OneTime.accumulate(&moments).map_err(serr)?;
+            let mut one = OneTime.accumulate(&moments).map_err(serr)?;
+            // collisions per particle in the window, and its duration: the collision rate
+            let (first, last) = (tr.samples.first(), tr.samples.last());
+            let (cpp, duration) = match (first, last) {
+                (Some(a), Some(b)) => (2.0 * (b.collisions - a.collisions) as f64 / n_particles as f64, b.time - a.time),
+                _ => (0.0, 0.0),
+            };
+            one.extend([cpp, duration]);
             let two = match &two {
                 Some(tt) => {
                     if tr.samples.len() < 2 * (tt.max_lag + 1) {
@@ -222,26 +233,40 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
     }
     let jerr = |source| ReduceError::Jackknife { run: run.name.clone(), alpha, source };
 
-    // One-time: stats' estimates plus v_s = sqrt(2 T_s), jackknifed as such.
+    // One-time: stats' estimates, v_s = sqrt(2 T_s), and the collision rate per particle per unit
+    // of s = t v_s n sigma (sigma = 1), jackknifed as such.
+    // The correlation parts C_ij = B_ij(0) - <b_i b_j|chi> (eq. defB) are jackknifed as such,
+    // so their errors include the covariance of the two terms.
     let one_totals: Vec<Vec<f64>> = usable.iter().map(|c| c.one.clone()).collect();
+    let density = run.density;
+    let mut names = OneTime::names();
+    let at = |n: &str| names.iter().position(|x| x == n).expect("OneTime names");
+    let c_parts: Vec<(usize, usize)> = crate::quantity::CORRELATION_PARTS.iter().map(|(_, b, m)| (at(b), at(m))).collect();
     let one_est = |t: &[f64]| {
-        let mut e = OneTime.estimate(t);
-        e.push((2.0 * e[0]).sqrt());
+        let (moments, window) = t.split_at(t.len() - 2);
+        let mut e = OneTime.estimate(moments);
+        let v_s = (2.0 * e[0]).sqrt();
+        let parts: Vec<f64> = c_parts.iter().map(|&(b, m)| e[b] - e[m]).collect();
+        e.push(v_s);
+        e.push(window[0] / (window[1] * v_s * density));
+        e.extend(parts);
         e
     };
     let jk = stats::jackknife(&one_totals, None, &one_est).map_err(jerr)?;
-    let mut names = OneTime::names();
     names.push("v_s".to_string());
+    names.push(crate::quantity::COLLISION_RATE.to_string());
+    names.extend(crate::quantity::CORRELATION_PARTS.iter().map(|c| c.0.to_string()));
     let one_time: Vec<(String, f64, f64)> =
         names.into_iter().zip(jk.value.iter().zip(&jk.stderr)).map(|(n, (&v, &e))| (n, v, e)).collect();
     let t_s = jk.value[0];
 
-    let (two_time, s_grid) = match &two {
+    let (two_time, s_grid, two_time_replicates) = match &two {
         Some(tt) => {
             let totals: Vec<Vec<f64>> = usable.iter().map(|c| c.two.clone().expect("two-time run")).collect();
             let est = |t: &[f64]| tt.estimate(t);
             let jk = stats::jackknife(&totals, None, &est).map_err(jerr)?;
             let names = tt.names();
+            let is_row: Vec<bool> = names.iter().map(|(n, _)| n != "s").collect();
             let mut rows = Vec::new();
             let mut s = Vec::new();
             for ((n, l), (&v, &e)) in names.into_iter().zip(jk.value.iter().zip(&jk.stderr)) {
@@ -251,9 +276,14 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
                     rows.push((n, l, v, e));
                 }
             }
-            (rows, s)
+            let reps = jk
+                .replicates
+                .iter()
+                .map(|r| r.iter().zip(&is_row).filter(|(_, keep)| **keep).map(|(v, _)| *v).collect())
+                .collect();
+            (rows, s, reps)
         }
-        None => (Vec::new(), Vec::new()),
+        None => (Vec::new(), Vec::new(), Vec::new()),
     };
 
     let halves: Vec<Vec<f64>> = usable.iter().map(|c| c.halves.clone()).collect();
@@ -287,6 +317,7 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
         one_time,
         two_time,
         s_grid,
+        two_time_replicates,
         chi: rate_enhancement(run),
         transient,
     })
@@ -306,7 +337,8 @@ pub fn rows_for(spec: &ReducedSpec, r: &JobReduction) -> Vec<ReducedRow> {
     };
     let one = |name: &str| r.one_time.iter().find(|x| x.0 == name).map(|x| (x.1, x.2));
     let mut rows = Vec::new();
-    for name in ["T_s", "v_s"] {
+    let always = ["T_s", "v_s", "Pxy_s", "Pyy_s", crate::quantity::COLLISION_RATE];
+    for name in always.into_iter().chain(crate::quantity::CORRELATION_PARTS.iter().map(|c| c.0)) {
         if let Some((v, e)) = one(name) {
             rows.push(row(name, None, v, Some(e), n_traj));
         }
@@ -319,10 +351,7 @@ pub fn rows_for(spec: &ReducedSpec, r: &JobReduction) -> Vec<ReducedRow> {
                 rows.push(row(q.name(), None, v, Some(e), n_traj));
             }
             ReducedQuantity::Bs(_) | ReducedQuantity::BsNorm(_) => {
-                let scale = match spec.time_axis {
-                    TimeAxis::Boltzmann => 1.0,
-                    TimeAxis::Enskog => r.chi,
-                };
+                let scale = time_scale(spec, r);
                 for (n, l, v, e) in r.two_time.iter().filter(|x| x.0 == q.name()) {
                     rows.push(row(n, Some(r.s_grid[*l] * scale), *v, Some(*e), n_traj));
                 }
@@ -332,6 +361,35 @@ pub fn rows_for(spec: &ReducedSpec, r: &JobReduction) -> Vec<ReducedRow> {
     rows.push(row(N_UNSTABLE, None, r.unstable.len() as f64, None, (r.present) as i64));
     rows.push(row(N_FAILED, None, r.failed as f64, None, r.planned as i64));
     rows
+}
+
+fn time_scale(spec: &ReducedSpec, r: &JobReduction) -> f64 {
+    match spec.time_axis {
+        TimeAxis::Boltzmann => 1.0,
+        TimeAxis::Enskog => r.chi,
+    }
+}
+
+/// The jackknife replicates of the two-time rows that [`rows_for`] writes for `spec`, on the same
+/// time axis; group k is the k-th usable trajectory.
+pub fn replicate_rows_for(spec: &ReducedSpec, r: &JobReduction) -> Vec<ReplicateRow> {
+    let scale = time_scale(spec, r);
+    let mut out = Vec::new();
+    for q in spec.quantities.iter().filter(|q| q.is_two_time()) {
+        for (row, (n, l, _, _)) in r.two_time.iter().enumerate().filter(|(_, x)| x.0 == q.name()) {
+            for (g, rep) in r.two_time_replicates.iter().enumerate() {
+                out.push(ReplicateRow {
+                    source: r.source.clone(),
+                    alpha: r.alpha,
+                    quantity: n.clone(),
+                    s: r.s_grid[*l] * scale,
+                    group: g as i64,
+                    value: rep[row],
+                });
+            }
+        }
+    }
+    out
 }
 
 /// The B pairs stats computes, by paper name (for consistency tests).

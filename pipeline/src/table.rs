@@ -3,6 +3,9 @@
 //!
 //! - theory: `route,alpha,quantity,s,value` (s null for one-time quantities)
 //! - reduced: `source,alpha,quantity,s,value,stderr,n_traj`
+//! - jackknife replicates of the two-time rows: `source,alpha,quantity,s,group,value`, the
+//!   estimate with trajectory `group` left out (parquet only: it has groups x lags rows); the
+//!   covariance between the lags of a curve follows from them (`stats::verdict`)
 //!
 //! In CSV a null is an empty field.
 
@@ -51,6 +54,78 @@ pub struct ReducedRow {
     pub value: f64,
     pub stderr: Option<f64>,
     pub n_traj: i64,
+}
+
+/// One jackknife replicate of a two-time reduced row: the estimate with group `group` left out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplicateRow {
+    pub source: String,
+    pub alpha: f64,
+    pub quantity: String,
+    pub s: f64,
+    pub group: i64,
+    pub value: f64,
+}
+
+pub const REPLICATE_COLUMNS: [&str; 6] = ["source", "alpha", "quantity", "s", "group", "value"];
+
+/// The replicates table next to the reduced table `<stem>.parquet`.
+pub fn replicates_path(stem: &Path) -> PathBuf {
+    let name = stem.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    stem.with_file_name(format!("{name}.jackknife.parquet"))
+}
+
+pub fn write_replicates(rows: &[ReplicateRow], stem: &Path) -> Result<PathBuf, TableError> {
+    let path = replicates_path(stem);
+    let perr = |source| TableError::Polars { path: path.clone(), source };
+    let mut df = DataFrame::new(
+        rows.len(),
+        vec![
+            col("source", rows.iter().map(|r| r.source.as_str()).collect::<Vec<_>>()),
+            col("alpha", rows.iter().map(|r| r.alpha).collect::<Vec<_>>()),
+            col("quantity", rows.iter().map(|r| r.quantity.as_str()).collect::<Vec<_>>()),
+            col("s", rows.iter().map(|r| r.s).collect::<Vec<_>>()),
+            col("group", rows.iter().map(|r| r.group).collect::<Vec<_>>()),
+            col("value", rows.iter().map(|r| r.value).collect::<Vec<_>>()),
+        ],
+    )
+    .map_err(perr)?;
+    let bytes = parquet_bytes(&mut df, &[]).map_err(perr)?;
+    write_bytes_atomic(&path, &bytes).map_err(|source| TableError::Io { path: path.clone(), source })?;
+    Ok(path)
+}
+
+pub fn read_replicates(path: &Path) -> Result<Vec<ReplicateRow>, TableError> {
+    let schema = Schema::from_iter([
+        Field::new("source".into(), DataType::String),
+        Field::new("alpha".into(), DataType::Float64),
+        Field::new("quantity".into(), DataType::String),
+        Field::new("s".into(), DataType::Float64),
+        Field::new("group".into(), DataType::Int64),
+        Field::new("value".into(), DataType::Float64),
+    ]);
+    let df = read_frame(path, schema)?;
+    check_columns(path, &df, &REPLICATE_COLUMNS)?;
+    let (source, alpha, quantity, s, value) = (
+        strs(path, &df, "source")?,
+        f64s(path, &df, "alpha")?,
+        strs(path, &df, "quantity")?,
+        f64s(path, &df, "s")?,
+        f64s(path, &df, "value")?,
+    );
+    let group = i64s(path, &df, "group")?;
+    (0..df.height())
+        .map(|i| {
+            Ok(ReplicateRow {
+                source: required(path, "source", i, source[i].clone())?,
+                alpha: required(path, "alpha", i, alpha[i])?,
+                quantity: required(path, "quantity", i, quantity[i].clone())?,
+                s: required(path, "s", i, s[i])?,
+                group: required(path, "group", i, group[i])?,
+                value: required(path, "value", i, value[i])?,
+            })
+        })
+        .collect()
 }
 
 pub const THEORY_COLUMNS: [&str; 5] = ["route", "alpha", "quantity", "s", "value"];
@@ -189,6 +264,12 @@ fn f64s(path: &Path, df: &DataFrame, name: &str) -> Result<Vec<Option<f64>>, Tab
     Ok(ca.iter().collect())
 }
 
+fn i64s(path: &Path, df: &DataFrame, name: &str) -> Result<Vec<Option<i64>>, TableError> {
+    let perr = |source| TableError::Polars { path: path.to_path_buf(), source };
+    let c = df.column(name).map_err(perr)?.cast(&DataType::Int64).map_err(perr)?;
+    Ok(c.i64().map_err(perr)?.iter().collect())
+}
+
 fn strs(path: &Path, df: &DataFrame, name: &str) -> Result<Vec<Option<String>>, TableError> {
     let c = df.column(name).map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?;
     let ca = c.str().map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?;
@@ -237,11 +318,7 @@ pub fn read_reduced(path: &Path) -> Result<Vec<ReducedRow>, TableError> {
         f64s(path, &df, "value")?,
         f64s(path, &df, "stderr")?,
     );
-    let n_traj: Vec<Option<i64>> = {
-        let c = df.column("n_traj").map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?;
-        let c = c.cast(&DataType::Int64).map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?;
-        c.i64().map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?.iter().collect()
-    };
+    let n_traj = i64s(path, &df, "n_traj")?;
     (0..df.height())
         .map(|i| {
             Ok(ReducedRow {
@@ -310,6 +387,25 @@ mod tests {
         let [csv, pq] = write_reduced(&rows, &d.join("r")).unwrap();
         assert_eq!(read_reduced(&pq).unwrap(), rows);
         assert_eq!(read_reduced(&csv).unwrap(), rows);
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn replicates_round_trip_next_to_the_reduced_table() {
+        let rows: Vec<ReplicateRow> = (0..3)
+            .map(|g| ReplicateRow {
+                source: "md".into(),
+                alpha: 0.8,
+                quantity: "B22_s_norm".into(),
+                s: 0.1 * g as f64,
+                group: g,
+                value: 1.0 / (g as f64 + 3.0),
+            })
+            .collect();
+        let d = scratch("replicates");
+        let p = write_replicates(&rows, &d.join("fig5")).unwrap();
+        assert_eq!(p, d.join("fig5.jackknife.parquet"));
+        assert_eq!(read_replicates(&p).unwrap(), rows);
         std::fs::remove_dir_all(&d).unwrap();
     }
 

@@ -5,7 +5,7 @@
 
 use pipeline::config::{Figures, Profile};
 use pipeline::report::{self, Options, ReportError, check};
-use pipeline::table::{self, ReducedRow, TheoryRow};
+use pipeline::table::{self, ReducedRow, ReplicateRow, TheoryRow};
 use std::path::{Path, PathBuf};
 
 fn repo() -> PathBuf {
@@ -38,13 +38,36 @@ fn theory_value(route: &str, q: &str, alpha: f64, s: Option<f64>) -> f64 {
     }
 }
 
-/// The z-score the synthetic MD is given against the `paper` route.
+/// The z-score the synthetic MD is given against the `paper` route (`i`: index of α or of the lag).
 fn target_z(q: &str, alpha: f64, i: usize) -> f64 {
     match q {
-        "c4" | "c2cy2" => 6.0,               // far off everywhere: disagrees
-        "B24_0" if alpha < 0.8 => 5.0,       // off at strong inelasticity: partial
-        _ => 0.9 * ((i as f64) * 1.7).sin(), // within noise: agrees
+        "c4" | "c2cy2" => 6.0,                                   // resolved and > 3 % everywhere: differs
+        "B24_0" if alpha < 0.8 => 8.0,                           // off at strong inelasticity only: differs
+        "B33_0" if alpha < 0.7 => 8.0,                           // off at two alphas: an "agrees" claim holds in part
+        "B34_0" => 4.0,                                          // resolved but 2.8 %: close
+        "B33_s_norm" if alpha < 0.85 && i > 0 && i < 10 => 10.0, // off at short s only: differs
+        _ => 0.9 * ((i as f64) * 1.7).sin(),                     // within noise: agrees
     }
+}
+
+/// Jackknife replicates of a two-time value from `groups` trajectories whose stderr is exactly
+/// `err`: pseudo-random deviations, centred and scaled, independent between lags.
+fn replicates(source: &str, q: &str, alpha: f64, s: f64, lag: usize, v: f64, err: f64, groups: usize) -> Vec<ReplicateRow> {
+    let g = groups as f64;
+    let u: Vec<f64> = (0..groups).map(|k| ((k * 7919 + lag * 104_729 + k * lag * 31) % 1000) as f64 / 500.0 - 1.0).collect();
+    let mean = u.iter().sum::<f64>() / g;
+    let ss = (u.iter().map(|x| (x - mean).powi(2)).sum::<f64>() * (g - 1.0) / g).sqrt();
+    u.iter()
+        .enumerate()
+        .map(|(k, x)| ReplicateRow {
+            source: source.into(),
+            alpha,
+            quantity: q.into(),
+            s,
+            group: k as i64,
+            value: if err > 0.0 { v + (x - mean) * err / ss } else { v },
+        })
+        .collect()
 }
 
 struct Fixture {
@@ -96,6 +119,7 @@ fn fixture(name: &str) -> Fixture {
         }
         if let Some(spec) = &f.reduced {
             let mut rows = Vec::new();
+            let mut reps = Vec::new();
             for run in &f.runs {
                 let run = figs.runs.resolve(run, Profile::Quick).unwrap();
                 // each run's series under its own source name, as `reduce` writes it
@@ -125,6 +149,7 @@ fn fixture(name: &str) -> Fixture {
                                     stderr: Some(err),
                                     n_traj: 16,
                                 });
+                                reps.extend(replicates(&source, q, a, s, l, v, err, 16));
                             }
                         } else {
                             let v = theory_value("paper", q, a, None) + target_z(q, a, i) * e;
@@ -139,6 +164,30 @@ fn fixture(name: &str) -> Fixture {
                             });
                         }
                     }
+                    // the steady state, written by reduce for every (source, alpha)
+                    for (k, q) in ["T_s", "Pxy_s", "Pyy_s", "nu_s"].into_iter().enumerate() {
+                        rows.push(ReducedRow {
+                            source: source.clone(),
+                            alpha: a,
+                            quantity: q.into(),
+                            s: None,
+                            value: 0.5 + k as f64 + 0.1 * a + if source == "md" { 0.02 } else { 0.0 },
+                            stderr: Some(0.001),
+                            n_traj: 16,
+                        });
+                    }
+                    // the correlation parts C_ij = B_ij(0) - moment, also written for every (source, alpha)
+                    for (k, q) in ["C22", "C23", "C24", "C33", "C34", "C44"].into_iter().enumerate() {
+                        rows.push(ReducedRow {
+                            source: source.clone(),
+                            alpha: a,
+                            quantity: q.into(),
+                            s: None,
+                            value: theory_value("paper", q, a, None) + 0.01 * target_z(q, a, i + k),
+                            stderr: Some(0.01),
+                            n_traj: 16,
+                        });
+                    }
                     rows.push(ReducedRow {
                         source: source.clone(),
                         alpha: a,
@@ -151,6 +200,9 @@ fn fixture(name: &str) -> Fixture {
                 }
             }
             table::write_reduced(&rows, &dir.join("data/reduced").join(&spec.name)).unwrap();
+            if !reps.is_empty() {
+                table::write_replicates(&reps, &dir.join("data/reduced").join(&spec.name)).unwrap();
+            }
         }
         let svg = format!(
             "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"10\" height=\"10\"><title>{}</title><rect width=\"10\" height=\"10\"/></svg>",
@@ -191,6 +243,18 @@ fn verdict_of(html: &str, q: &str, tq: &str, route: &str) -> String {
     tag[v..v + tag[v..].find('"').unwrap()].to_string()
 }
 
+/// The outcome (`data-outcome`) of the first claim about MD `q` against the paper route.
+fn claim_of(html: &str, q: &str) -> String {
+    let needle = format!("data-src=\"md\" data-q=\"{q}\" data-tq=\"{q}\" data-route=\"paper\"");
+    let tag = html
+        .match_indices("<li data-kind=\"verdict\"")
+        .map(|(i, _)| &html[i..i + html[i..].find('>').unwrap()])
+        .find(|t| t.contains(&needle) && t.contains("data-outcome"))
+        .unwrap_or_else(|| panic!("no claim for {needle}"));
+    let v = tag.find("data-outcome=\"").unwrap() + 14;
+    tag[v..v + tag[v..].find('"').unwrap()].to_string()
+}
+
 #[test]
 fn synthetic_report_renders_and_passes_its_own_check() {
     let fx = fixture("ok");
@@ -210,6 +274,9 @@ fn synthetic_report_renders_and_passes_its_own_check() {
             "Figure 5: decay of B₂₂(s)/B₂₂(0)",
             "Figure 6: decay of B₃₃(s)/B₃₃(0)",
             "Figure 7: the common long-time decay",
+            "The steady state",
+            "The Boltzmann-level diagnosis",
+            "Conclusions",
             "Provenance",
             "For reviewers: rerunning and comparing",
             "Appendix: paper/errata.md",
@@ -225,11 +292,19 @@ fn synthetic_report_renders_and_passes_its_own_check() {
     println!("synthetic page: {} bytes, {:?}, {} data URIs, {} links", sum.bytes, sum.by_kind, sum.data_uris, sum.links);
     assert!(sum.by_kind["value"] > 300 && sum.by_kind["z"] > 300 && sum.by_kind["verdict"] >= 20, "{:?}", sum.by_kind);
     assert_eq!(sum.by_kind["timing"], 2 + 2 * 3, "two inline stage times, three table rows of seconds and minutes");
-    // The verdicts follow the z-scores the synthetic MD was built with.
-    assert_eq!(verdict_of(html, "c4", "c4", "paper"), "disagrees");
-    assert_eq!(verdict_of(html, "B24_0", "B24_0", "paper"), "partial"); // |z| = 5 at 4 of 9 alphas
+    assert!(sum.by_kind["sources"] >= 6, "the diagnosis compares MD with DSMC: {:?}", sum.by_kind);
+    // The verdicts follow the deviations the synthetic MD was built with.
+    assert_eq!(verdict_of(html, "c4", "c4", "paper"), "differs");
+    assert_eq!(verdict_of(html, "B24_0", "B24_0", "paper"), "differs"); // 8 sigma, 4.8 %, at 4 of 9 alphas
+    assert_eq!(verdict_of(html, "B34_0", "B34_0", "paper"), "close"); // 4 sigma everywhere but 2.8 %
     assert_eq!(verdict_of(html, "B23_0", "B23_0", "paper"), "agrees");
-    assert_eq!(verdict_of(html, "B22_0", "B22_0", "printed"), "disagrees"); // the route differs by 0.4 (1 − α)
+    assert_eq!(verdict_of(html, "B22_0", "B22_0", "printed"), "differs"); // the route differs by 0.4 (1 − α)
+    // a curve off at short s only: resolved through the lag covariance, 10 % of B(0)
+    assert_eq!(verdict_of(html, "B33_s_norm", "B33_s_norm", "paper"), "differs");
+    // the claims: B33_0 "agrees" holds in part (off at α = 0.60, 0.65), B34_0 "agrees" holds (close)
+    assert!(claim_of(html, "B33_0") == "holds in part" && claim_of(html, "B34_0") == "holds", "{}", claim_of(html, "B33_0"));
+    let c = html.find("<ul class=\"conclusions\">").expect("conclusions");
+    assert!(html[c..].contains("data-q=\"B33_0\""), "every claim is gathered in the conclusions");
     // The longest successful run of a stage is shown (its cost from scratch), not a later,
     // shorter (e.g. cached) rerun.
     assert!(html.contains("data-stage=\"simulate-paper\">612</span>"), "longest simulate time");
@@ -260,8 +335,23 @@ fn tampering_with_the_page_or_a_table_fails_the_check() {
         check::check(&html.replacen("base64,PHN2", "base64,P*N2", 1), &fx.dir).unwrap_err().iter().any(|e| e.contains("base64"))
     );
     // 4. a verdict edited by hand
-    let v = html.replacen("data-verdict=\"disagrees\"", "data-verdict=\"agrees\"", 1);
+    let v = html.replacen("data-verdict=\"differs\"", "data-verdict=\"agrees\"", 1);
     assert!(check::check(&v, &fx.dir).unwrap_err().iter().any(|e| e.contains("the tables give")));
+    // ... its badge text, its p-value, or a claim's outcome
+    let v = html.replacen("<span class=\"badge differs\">differs</span>", "<span class=\"badge differs\">agrees</span>", 1);
+    assert!(check::check(&v, &fx.dir).unwrap_err().iter().any(|e| e.contains("does not show")));
+    let v = html.replacen("data-outcome=\"holds in part\"", "data-outcome=\"holds\"", 1);
+    assert!(check::check(&v, &fx.dir).unwrap_err().iter().any(|e| e.contains("the claim")));
+    // 4b. the jackknife replicates replaced by another run's: the lag covariance no longer matches
+    let jk = fx.opts.data.join("reduced/fig6.jackknife.parquet");
+    let saved = std::fs::read(&jk).unwrap();
+    let mut reps = table::read_replicates(&jk).unwrap();
+    for r in reps.iter_mut() {
+        r.value *= 1.0 + 1e-3 * (r.group as f64);
+    }
+    table::write_replicates(&reps, &fx.opts.data.join("reduced/fig6")).unwrap();
+    assert!(check::check(&html, &fx.dir).unwrap_err().iter().any(|e| e.contains("stale or foreign")));
+    std::fs::write(&jk, saved).unwrap();
     // 5. the table changes after the page was built: the page no longer matches it
     let p = fx.opts.data.join("reduced/fig2.parquet");
     let mut rows = table::read_reduced(&p).unwrap();

@@ -25,6 +25,9 @@ pub struct JackknifeResult {
     pub bias_corrected: Vec<f64>,
     /// Number of groups g actually used.
     pub groups: usize,
+    /// The estimates with each group left out in turn, `replicates[group][quantity]`: the
+    /// covariance between quantities follows from them ([`crate::verdict::jackknife_covariance`]).
+    pub replicates: Vec<Vec<f64>>,
 }
 
 /// Jackknife over trajectories: the trajectories (in the given order) are
@@ -64,5 +67,5 @@ pub fn jackknife<E: Estimator + ?Sized>(
         stderr[q] = ((gf - 1.0) / gf * ss).sqrt();
         bias_corrected[q] = gf * value[q] - (gf - 1.0) * mean;
     }
-    Ok(JackknifeResult { value, stderr, bias_corrected, groups: g })
+    Ok(JackknifeResult { value, stderr, bias_corrected, groups: g, replicates: leave_out })
 }

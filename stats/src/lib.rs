@@ -15,12 +15,14 @@
 //! Modules: [`pooled`] (ensemble means and covariances, lagged covariances),
 //! [`jackknife`], [`series`] (single-series diagnostics: autocovariance,
 //! integrated autocorrelation time, Flyvbjerg-Petersen blocking) and [`usf`]
-//! (the paper's B_ij(0), one-particle moments and B_ij(s)).
+//! (the paper's B_ij(0), one-particle moments and B_ij(s)); [`verdict`] scores a comparison
+//! with a prediction (significance with the points' covariance, size, and the verdict rule).
 
 pub mod jackknife;
 pub mod pooled;
 pub mod series;
 pub mod usf;
+pub mod verdict;
 
 pub use jackknife::{Estimator, JackknifeResult, jackknife};
 

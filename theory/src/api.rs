@@ -17,7 +17,7 @@ macro_rules! quantities {
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
         pub enum Quantity { $($q),* }
         impl Quantity {
-            pub const ALL: [Quantity; 33] = [$(Quantity::$q),*];
+            pub const ALL: [Quantity; 35] = [$(Quantity::$q),*];
             pub fn name(self) -> &'static str { match self { $(Quantity::$q => stringify!($q)),* } }
             pub fn from_name(n: &str) -> Option<Quantity> { Quantity::ALL.into_iter().find(|q| q.name() == n) }
             /// Whether the quantity is a two-time function of s.
@@ -59,8 +59,10 @@ quantities! {
     T_over_T0 => false, "steady temperature T_s/T(0) for the given density and shear rate";
     B22_s => true, "B_22(s), eq. b22s";
     B33_s => true, "B_33(s), eq. b33s";
-    B22_s_norm => true, "B_22(s)/B_22(0)";
-    B33_s_norm => true, "B_33(s)/B_33(0)";
+    B22_s_norm => true, "B_22(s)/B_22(0), the ratio of the O(eps^2) forms (eqs. b22s, predictionB)";
+    B33_s_norm => true, "B_33(s)/B_33(0), the ratio of the O(eps^2) forms (eqs. b33s, predictionB)";
+    B22_s_norm_eps2 => true, "B_22(s)/B_22(0) with the ratio itself expanded to O(eps^2)";
+    B33_s_norm_eps2 => true, "B_33(s)/B_33(0) with the ratio itself expanded to O(eps^2)";
 }
 
 fn check_alpha(alpha: f64) -> Result<(), TheoryError> {
@@ -314,6 +316,33 @@ impl Prediction<'_> {
             }
         }
     }
+    /// B_ii(s)/B_ii(0) with the ratio expanded to O(eps^2): each mode amplitude of `aiajt`
+    /// divided by B_ii(0) as a series and truncated, the other reading of the paper's O(eps^2)
+    /// (the ratio of the truncated forms is [`Quantity::B22_s_norm`]). It is 1 at s = 0 and
+    /// differs from that ratio at O(eps^4). `exact` truncates nothing, so there it is the plain
+    /// ratio; `printed` expands the printed `b22s`/`b33s` over the printed `predictionB`.
+    pub fn b_s_norm_expanded(&self, i: usize, s: f64) -> f64 {
+        match (&self.exact, self.route) {
+            (Some(_), _) => self.b_s(s)[(i, i)] / self.b_s(0.0)[(i, i)],
+            (None, Route::Printed) => {
+                let (h, c, sn) = if i == 1 { printed::b22s() } else { printed::b33s() };
+                let b0 = printed::b0().into_iter().find(|e| e.0 == i && e.1 == i).map(|e| e.2).expect("a printed diagonal");
+                let r = |x: Series| (x / b0.clone()).truncate(PAPER_ORDER);
+                self.printed_bs((r(h), r(c), r(sn)), s)
+            }
+            _ => {
+                let l = self.lambda();
+                let amp = &self.theory.amplitudes;
+                let b0 = (1..4).fold(amp[0][i][i].clone(), |acc, k| acc + amp[k][i][i].clone());
+                (0..4)
+                    .map(|k| {
+                        let r = (amp[k][i][i].clone() / b0.clone()).truncate(PAPER_ORDER);
+                        (self.ser(&r, PAPER_ORDER) * (-l[k] * s).exp()).re
+                    })
+                    .sum()
+            }
+        }
+    }
     fn printed_bs(&self, (h, c, sn): (Series, Series, Series), s: f64) -> f64 {
         let l = self.lambda();
         let (l2, lr, li) = (l[1].re, l[2].re, l[2].im);
@@ -370,6 +399,8 @@ impl Prediction<'_> {
             B33_s => self.b_s(s.unwrap_or(0.0))[(2, 2)],
             B22_s_norm => self.b_s(s.unwrap_or(0.0))[(1, 1)] / self.b_s(0.0)[(1, 1)],
             B33_s_norm => self.b_s(s.unwrap_or(0.0))[(2, 2)] / self.b_s(0.0)[(2, 2)],
+            B22_s_norm_eps2 => self.b_s_norm_expanded(1, s.unwrap_or(0.0)),
+            B33_s_norm_eps2 => self.b_s_norm_expanded(2, s.unwrap_or(0.0)),
         })
     }
 

@@ -2,8 +2,9 @@
 //! typed in for comparison with the derivation. Nothing here feeds the
 //! `paper` or `exact` routes.
 
-use crate::field::C64;
+use crate::field::{C64, Field};
 use crate::series::Series;
+use crate::steady::Steady;
 use std::f64::consts::PI;
 
 fn r(c: &[(i32, f64)]) -> Series {
@@ -144,4 +145,87 @@ pub fn b33s() -> (Series, Series, Series) {
 /// Eq. `i2`: <xi2 xi2|T chi chi> ~ -16 sqrt(2 pi) eps^2.
 pub fn i2() -> Series {
     r(&[(2, -16.0 * sq(2.0 * PI))])
+}
+
+/// C_11..C_14 (Sec. V, before eq. `ec:124`): -1, -1, -P_xy,s/2, -P_yy,s/2 (C_12 = -1 is the
+/// d = 2 value of -<c^2> = -d/2).
+pub fn c1j<F: Field>(st: &Steady<F>) -> [F; 4] {
+    [F::from_f(-1.0), F::from_f(-1.0), -st.pxy.scale(0.5), -st.pyy.scale(0.5)]
+}
+
+/// T_11..T_14 (App. C): 0, -(d/2) zeta_s, a_s P_yy,s/2, 0.
+pub fn t1j<F: Field>(st: &Steady<F>) -> [F; 4] {
+    [F::from_f(0.0), -st.zeta.scale(st.d as f64 / 2.0), (st.a.clone() * st.pyy.clone()).scale(0.5), F::from_f(0.0)]
+}
+
+/// The (i, j) (0-based indices into b = (1, c^2, c_x c_y, c_y^2)) of the five
+/// `[b_sigma(1,2) - 1] b_i(c1) b_j(c2)` expansions printed in App. C, in the printed order:
+/// c1^2 c2x c2y, c1^2 c2y^2, c1x c1y c2x c2y, c1x c1y c2y^2, c1y^2 c2y^2.
+pub const B_SIGMA_PAIRS: [(usize, usize); 5] = [(1, 2), (1, 3), (2, 2), (2, 3), (3, 3)];
+
+/// Expansion number `k` of [`B_SIGMA_PAIRS`] exactly as printed in App. C: the coefficients
+/// of (1+alpha)^n, n = 1..4, at velocities c1, c2 and unit vector s (g = c1 - c2).
+pub fn b_sigma_expansion(k: usize, c1: (f64, f64), c2: (f64, f64), s: (f64, f64)) -> [f64; 4] {
+    let (c1x, c1y, c2x, c2y) = (c1.0, c1.1, c2.0, c2.1);
+    let (sx, sy) = s;
+    let (gx, gy) = (c1x - c2x, c1y - c2y);
+    let u = sx * gx + sy * gy; // sigma . g
+    let sc1 = sx * c1x + sy * c1y; // sigma . c1
+    let c1sq = c1x * c1x + c1y * c1y;
+    let (u2, u3, u4) = (u * u, u * u * u, u * u * u * u);
+    match k {
+        // [b - 1] c1^2 c2x c2y
+        0 => [
+            0.5 * u * (c1sq * (c2x * sy + c2y * sx) - 2.0 * sc1 * c2x * c2y),
+            0.25 * u2 * (c1sq * sx * sy + c2x * c2y - 2.0 * sc1 * (c2x * sy + c2y * sx)),
+            0.125 * u3 * (c2x * sy + c2y * sx - 2.0 * sc1 * sx * sy),
+            u4 / 16.0 * sx * sy,
+        ],
+        // [b - 1] c1^2 c2y^2
+        1 => [
+            u * (c1sq * c2y * sy - c2y * c2y * sc1),
+            0.25 * u2 * (c1sq * sy * sy + c2y * c2y - 4.0 * sc1 * c2y * sy),
+            0.25 * u3 * (c2y * sy - sc1 * sy * sy),
+            u4 / 16.0 * sy * sy,
+        ],
+        // [b - 1] c1x c1y c2x c2y
+        2 => [
+            0.5 * u * (sy * c1x * c2x * gy + sx * c1y * c2y * gx),
+            0.25 * u2 * (sx * sy * gx * gy - sx * sx * c1y * c2y - sy * sy * c1x * c2x),
+            -0.125 * u3 * (sx * sy * sy * gx + sx * sx * sy * gy),
+            -u4 / 16.0 * sx * sx * sy * sy,
+        ],
+        // [b - 1] c1x c1y c2y^2
+        3 => [
+            0.5 * u * (sy * (2.0 * c1x * c1y * c2y - c1x * c2y * c2y) - sx * c1y * c2y * c2y),
+            0.25 * u2 * (sy * sy * (c1x * c1y - 2.0 * c1x * c2y) + sx * sy * (c2y * c2y - 2.0 * c1y * c2y)),
+            0.125 * u3 * (sx * sy * sy * (2.0 * c2y - c1y) - sy * sy * sy * c1x),
+            u4 / 16.0 * sx * sy * sy * sy,
+        ],
+        // [b - 1] c1y^2 c2y^2
+        4 => [
+            u * sy * (c1y * c1y * c2y - c1y * c2y * c2y),
+            0.25 * u2 * sy * sy * (c1y * c1y + c2y * c2y - 4.0 * c1y * c2y),
+            -0.25 * u3 * sy * sy * sy * gy,
+            u4 / 16.0 * sy.powi(4),
+        ],
+        _ => panic!("App. C prints five [b_sigma - 1] expansions, k = 0..4"),
+    }
+}
+
+/// Ref. `bgmr04` as quoted in App. C: the sigma-integrated T_0(c1, c2) c1^2 c2^2 at d = 2,
+/// -pi^{(d-1)/2}/Gamma((d+5)/2) [(1-a^2)(d+1+2a^2)/16 g^5 + (d+5-a^2(d+1)+4a)/4 g^3 G^2
+/// - (1+a)/2 (2d+3-3a) g (g.G)^2], g = c1 - c2, G = (c1 + c2)/2.
+pub fn t0_c1sq_c2sq_d2(c1: (f64, f64), c2: (f64, f64), alpha: f64) -> f64 {
+    let d = 2.0;
+    let g = (c1.0 - c2.0, c1.1 - c2.1);
+    let gg = (0.5 * (c1.0 + c2.0), 0.5 * (c1.1 + c2.1));
+    let gn = (g.0 * g.0 + g.1 * g.1).sqrt();
+    let g2 = gg.0 * gg.0 + gg.1 * gg.1;
+    let gdg = g.0 * gg.0 + g.1 * gg.1;
+    let a = alpha;
+    -(PI.sqrt()) / crate::steady::gamma_half(7)
+        * ((1.0 - a * a) * (d + 1.0 + 2.0 * a * a) / 16.0 * gn.powi(5)
+            + (d + 5.0 - a * a * (d + 1.0) + 4.0 * a) / 4.0 * gn.powi(3) * g2
+            - (1.0 + a) / 2.0 * (2.0 * d + 3.0 - 3.0 * a) * gn * gdg * gdg)
 }

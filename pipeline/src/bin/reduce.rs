@@ -56,6 +56,7 @@ fn main() -> Result<()> {
     for fig in &chosen {
         let spec = fig.reduced.as_ref().expect("filtered");
         let mut rows = Vec::new();
+        let mut replicates = Vec::new();
         let mut used = Vec::new();
         for run_name in &fig.runs {
             let run = figs.runs.resolve(run_name, args.sel.profile)?;
@@ -72,13 +73,19 @@ fn main() -> Result<()> {
                 }
                 let r = &cache[&k];
                 rows.extend(reduce::rows_for(spec, r));
+                replicates.extend(reduce::replicate_rows_for(spec, r));
                 used.push(k);
             }
         }
-        outputs.push((fig, spec, rows, used));
+        outputs.push((fig, spec, rows, replicates, used));
     }
-    for (fig, spec, rows, used) in &outputs {
+    for (fig, spec, rows, replicates, used) in &outputs {
         let stem = args.out.join(&spec.name);
+        // the replicates first: a reader checks them against the table's stderr
+        if !replicates.is_empty() {
+            let p = table::write_replicates(replicates, &stem)?;
+            eprintln!("reduce: {}: {} jackknife replicates -> {}", fig.name, replicates.len(), p.display());
+        }
         let [csv, pq] = table::write_reduced(rows, &stem)?;
         let meta = Meta {
             table: &spec.name,

@@ -104,7 +104,7 @@ pub enum SeriesSpec {
         line: Option<LineKind>,
         in_legend: Option<bool>,
     },
-    /// A legend entry without data, e.g. one "long dashes: exact in α" for several curves.
+    /// A legend entry without data, e.g. one "long dashes: modes and C unexpanded" for several curves.
     Key { label: String, color: Option<String>, line: Option<LineKind>, marker: Option<MarkerKind>, filled: Option<bool> },
 }
 

@@ -5,10 +5,11 @@
 //! HTML text, not the renderer's structures.
 
 use super::base64;
-use super::compare::{self, Pairing, Verdict, same};
-use super::numbers::parse_shown;
+use super::compare::{self, Pairing, Score, same};
+use super::numbers::{fmt_p, parse_shown, pct};
 use super::provenance;
-use crate::table::{self, ReducedRow, TheoryRow};
+use super::verdicts::{significance_text, size_text};
+use crate::table::{self, ReducedRow, ReplicateRow, TheoryRow};
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
@@ -85,6 +86,7 @@ fn tagged(html: &str) -> Vec<Element> {
 struct Tables {
     theory: HashMap<PathBuf, Vec<TheoryRow>>,
     reduced: HashMap<PathBuf, Vec<ReducedRow>>,
+    replicates: HashMap<PathBuf, Vec<ReplicateRow>>,
 }
 
 impl Tables {
@@ -94,6 +96,13 @@ impl Tables {
             self.theory.insert(p.to_path_buf(), rows);
         }
         Ok(&self.theory[p])
+    }
+    fn replicates(&mut self, p: &Path) -> Result<&Vec<ReplicateRow>, String> {
+        if !self.replicates.contains_key(p) {
+            let rows = table::read_replicates(p).map_err(|e| e.to_string())?;
+            self.replicates.insert(p.to_path_buf(), rows);
+        }
+        Ok(&self.replicates[p])
     }
     fn reduced(&mut self, p: &Path) -> Result<&Vec<ReducedRow>, String> {
         if !self.reduced.contains_key(p) {
@@ -192,6 +201,34 @@ fn check_element(t: &mut Tables, e: &Element) -> Result<(), String> {
             let b = theory_value(t, Path::new(get(e, "reftable")?), get(e, "ref")?, q, alpha, opt_s(e, "refs")?, false)?;
             shown_matches(e, 100.0 * (a / b - 1.0))
         }
+        "mdrel" => {
+            let (table, q, alpha) = (Path::new(get(e, "table")?), get(e, "q")?, getf(e, "alpha")?);
+            let a = md_row(t, table, get(e, "src")?, q, alpha, None)?;
+            let b = md_row(t, table, get(e, "ref")?, q, alpha, None)?;
+            shown_matches(e, 100.0 * (a.value / b.value - 1.0))
+        }
+        "theory" => {
+            let route = theory::Route::from_name(get(e, "route")?).ok_or("unknown route")?;
+            let q = theory::Quantity::from_name(get(e, "q")?).ok_or("unknown theory quantity")?;
+            let cond = theory::Conditions { density: getf(e, "density")?, shear_rate: getf(e, "shear")? };
+            let v = theory::evaluate(route, getf(e, "alpha")?, q, None, &cond)
+                .map_err(|x| x.to_string())?
+                .ok_or("the theory gives no value")?;
+            shown_matches(e, v)
+        }
+        "mdth" => {
+            let (q, tq, route, src, alpha) = (get(e, "q")?, get(e, "tq")?, get(e, "route")?, get(e, "src")?, getf(e, "alpha")?);
+            let r = md_row(t, Path::new(get(e, "table")?), src, q, alpha, None)?;
+            let th = theory_value(t, Path::new(get(e, "thtable")?), route, tq, alpha, None, false)?;
+            shown_matches(e, r.value - th)
+        }
+        "zsrc" => {
+            let (table, q, alpha) = (Path::new(get(e, "table")?), get(e, "q")?, getf(e, "alpha")?);
+            let a = md_row(t, table, get(e, "src")?, q, alpha, None)?;
+            let b = md_row(t, table, get(e, "ref")?, q, alpha, None)?;
+            let se = (a.stderr.ok_or("row has no stderr")?.powi(2) + b.stderr.ok_or("row has no stderr")?.powi(2)).sqrt();
+            shown_matches(e, (a.value - b.value) / se)
+        }
         "alpha" | "s" => shown_matches(e, getf(e, "value")?),
         "timing" => {
             let f = get(e, "file")?;
@@ -231,40 +268,76 @@ fn check_element(t: &mut Tables, e: &Element) -> Result<(), String> {
                 s_range,
             };
             let red = t.reduced(Path::new(get(e, "table")?))?.clone();
-            let th = t.theory(Path::new(get(e, "thtable")?))?;
-            // recount |z| < Z_AGREE directly
-            let mut k = 0;
-            let mut n = 0;
-            for r in red
-                .iter()
-                .filter(|r| r.source == p.source && r.quantity == p.quantity && p.alpha.is_none_or(|a| same(a, r.alpha)))
-            {
-                if let (Some(lo_hi), Some(s)) = (p.s_range, r.s)
-                    && (s < lo_hi.0 - 1e-12 || s > lo_hi.1 + 1e-12)
-                {
-                    continue;
+            let th = t.theory(Path::new(get(e, "thtable")?))?.clone();
+            let reps = match e.attrs.get("jktable") {
+                Some(j) => Some(t.replicates(Path::new(j))?.clone()),
+                None => None,
+            };
+            let tol = tolerance_of(e)?;
+            let c = compare::compare(&red, &th, &p);
+            let sc = c.score(reps.as_deref(), tol)?.ok_or("no point can be scored")?;
+            check_score(e, &sc)?;
+            if let Some(claim) = e.attrs.get("claim") {
+                let agrees = match claim.as_str() {
+                    "agrees" => true,
+                    "deviates" => false,
+                    other => return Err(format!("unknown claim `{other}`")),
+                };
+                let o = compare::claim_outcome(agrees, sc.verdict, &c.point_verdicts(tol));
+                if get(e, "outcome")? != o.name() || !e.inner.contains(o.name()) {
+                    return Err(format!("page says the claim {}, the tables give `{}`", get(e, "outcome")?, o.name()));
                 }
-                let Some(c) = compare::curve(th, &p.route, &p.th_quantity, r.alpha) else { continue };
-                let Some(v) = c.at(r.s) else { continue };
-                let Some(e) = r.stderr.filter(|e| *e > 0.0) else { continue };
-                n += 1;
-                if ((r.value - v) / e).abs() < compare::Z_AGREE {
-                    k += 1;
-                }
-            }
-            let (pk, pn): (usize, usize) =
-                (get(e, "k")?.parse().map_err(|_| "bad k")?, get(e, "n")?.parse().map_err(|_| "bad n")?);
-            let v = Verdict::from_counts(k, n);
-            if (pk, pn) != (k, n) || get(e, "verdict")? != v.name() {
-                return Err(format!("page says {pk}/{pn} ({}), the tables give {k}/{n} ({})", get(e, "verdict")?, v.name()));
-            }
-            if !e.inner.contains(&format!("{k}/{n}")) || !e.inner.contains(v.name()) {
-                return Err(format!("the text does not show {k}/{n} and `{}`: {}", v.name(), e.inner));
             }
             Ok(())
         }
+        "sources" => {
+            let red = t.reduced(Path::new(get(e, "table")?))?.clone();
+            let c = compare::compare_sources(&red, get(e, "q")?, get(e, "src")?, get(e, "ref")?);
+            let sc = c.score(None, tolerance_of(e)?)?.ok_or("no α with both sources")?;
+            check_score(e, &sc)
+        }
         other => Err(format!("unknown data-kind `{other}`")),
     }
+}
+
+fn tolerance_of(e: &Element) -> Result<f64, String> {
+    let tol = getf(e, "tol")?;
+    if tol.is_finite() && tol > 0.0 && tol < 1.0 { Ok(tol) } else { Err(format!("data-tol {tol} is not a fraction in (0, 1)")) }
+}
+
+fn close_to(shown: f64, truth: f64) -> bool {
+    shown == truth || (shown - truth).abs() <= 1e-9 * truth.abs().max(shown.abs())
+}
+
+/// A judgement's stated numbers and text against the recomputed score.
+fn check_score(e: &Element, sc: &Score) -> Result<(), String> {
+    let v = sc.verdict.name();
+    if get(e, "verdict")? != v {
+        return Err(format!("page says `{}`, the tables give `{v}`", get(e, "verdict")?));
+    }
+    let points: usize = get(e, "points")?.parse().map_err(|_| "bad data-points")?;
+    let (p, chi2, size) = (getf(e, "p")?, getf(e, "chi2")?, getf(e, "size")?);
+    if points != sc.significance.points
+        || !close_to(p, sc.significance.p_value)
+        || !close_to(chi2, sc.significance.chi2)
+        || !close_to(size, sc.size)
+    {
+        return Err(format!(
+            "page states {points} points, p = {p}, chi2 = {chi2}, size = {size}; the tables give {}, {}, {}, {}",
+            sc.significance.points, sc.significance.p_value, sc.significance.chi2, sc.size
+        ));
+    }
+    let mut shown = vec![v.to_string(), fmt_p(sc.significance.p_value), pct(sc.size)];
+    if e.inner.contains("largest |z|") {
+        shown.push(significance_text(sc));
+        shown.push(size_text(sc));
+    }
+    for s in shown {
+        if !e.inner.contains(&s) {
+            return Err(format!("the text does not show `{s}`: {}", e.inner));
+        }
+    }
+    Ok(())
 }
 
 /// `href`/`src` values of the page.
@@ -315,9 +388,13 @@ fn untagged_numbers(html: &str) -> Vec<String> {
         let s = pos + i;
         let e = s + html[s..].find("</table>").unwrap_or(html.len() - s);
         let mut t = html[s..e].to_string();
-        for (open, close) in
-            [("<span class=\"num\"", "</span>"), ("<th", "</th>"), ("<caption", "</caption>"), ("<code", "</code>")]
-        {
+        for (open, close) in [
+            ("<span class=\"num\"", "</span>"),
+            ("<th", "</th>"),
+            ("<caption", "</caption>"),
+            ("<code", "</code>"),
+            ("<td class=\"l\" data-kind=", "</td>"),
+        ] {
             while let Some(a) = t.find(open) {
                 let b = a + t[a..].find(close).map(|x| x + close.len()).unwrap_or(t.len() - a);
                 t.replace_range(a..b, " ");

@@ -76,9 +76,9 @@ td.z-bad { color: var(--bad); font-weight: 600; } td.z-ok { color: var(--ok); }
 .verdict ul { margin: 0.2rem 0; padding-left: 1.2rem; }
 .badge { display: inline-block; padding: 0 0.45em; border-radius: 3px; font-size: 0.8rem; font-weight: 600;
          letter-spacing: 0.03em; text-transform: uppercase; color: #fff; }
-.badge.agrees { background: var(--ok); } .badge.partial { background: var(--mid); } .badge.disagrees { background: var(--bad); }
-.badge.nodata { background: var(--muted); }
-.claim-ok { color: var(--ok); } .claim-no { color: var(--bad); font-weight: 600; }
+.badge.agrees { background: var(--ok); } .badge.close { background: var(--mid); } .badge.differs { background: var(--bad); }
+.claim-ok { color: var(--ok); } .claim-part { color: var(--mid); font-weight: 600; } .claim-no { color: var(--bad); font-weight: 600; }
+ul.conclusions li { margin: 0.3rem 0; } p.reading { font-size: 0.95rem; }
 .warning { background: var(--warn-bg); border: 2px solid var(--mid); padding: 0.6rem 1rem; margin: 1rem 0; font-size: 0.9rem; }
 .missing { background: var(--warn-bg); border: 1px dashed var(--mid); padding: 0.4rem 0.8rem; font-size: 0.88rem; }
 .hash { font-family: "DejaVu Sans Mono", monospace; font-size: 0.72rem; }

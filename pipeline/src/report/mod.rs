@@ -4,7 +4,10 @@
 //!
 //! - [`directive`]: the placeholder syntax;
 //! - [`render`]: directives → HTML from `data/theory`, `data/reduced`, `figures/out`; Markdown → page;
-//! - [`compare`]: MD against theory, z-scores and the verdict rule;
+//! - [`compare`]: MD against theory, z-scores and the scoring of a series;
+//! - [`verdicts`]: the verdict, conclusions and diagnosis directives;
+//! - [`steady`]: the steady state, theory against MD and DSMC;
+//! - [`decomposition`]: each B_ij(0) gap split into its one-particle and correlation parts;
 //! - [`numbers`]: every number as a tagged `<span>` stating its source and decimals;
 //! - [`check`]: the page read back and compared with the tables;
 //! - [`provenance`]: git, config hashes, machine, stage timings.
@@ -12,12 +15,15 @@
 pub mod base64;
 pub mod check;
 pub mod compare;
+pub mod decomposition;
 pub mod directive;
 pub mod html;
 pub mod names;
 pub mod numbers;
 pub mod provenance;
 pub mod render;
+pub mod steady;
+pub mod verdicts;
 
 use crate::config::Profile;
 use std::path::PathBuf;

@@ -44,6 +44,29 @@ pub fn span(kind: &str, attrs: &[(&str, String)], value: f64, dp: usize) -> Stri
     s
 }
 
+/// A p-value as text: three decimals down to 0.001, then "2.3 × 10⁻⁸", and "< 10⁻³⁰⁰" where it
+/// underflows.
+pub fn fmt_p(p: f64) -> String {
+    if p >= 0.001 {
+        return format!("{p:.3}");
+    }
+    if p < 1e-300 {
+        return "< 10⁻³⁰⁰".into();
+    }
+    let e = p.log10().floor() as i32;
+    let (mut m, mut e) = (p / 10f64.powi(e), e);
+    if format!("{m:.1}") == "10.0" {
+        m /= 10.0;
+        e += 1;
+    }
+    format!("{m:.1} × 10{}", crate::plot::ticks::superscript(e))
+}
+
+/// A fraction as a percentage with one decimal: 0.0234 -> "2.3 %".
+pub fn pct(x: f64) -> String {
+    format!("{} %", fixed(100.0 * x, 1))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -57,6 +80,17 @@ mod tests {
         assert_eq!(decimals_for_stderr(3.1), 1);
         assert_eq!(decimals_for_stderr(31.0), 0);
         assert_eq!(decimals_for_stderr(0.0), 4);
+    }
+
+    #[test]
+    fn p_values_and_percentages() {
+        assert_eq!(fmt_p(0.41234), "0.412");
+        assert_eq!(fmt_p(0.001), "0.001");
+        assert_eq!(fmt_p(2.34e-8), "2.3 × 10⁻⁸");
+        assert_eq!(fmt_p(9.97e-5), "1.0 × 10⁻⁴");
+        assert_eq!(fmt_p(0.0), "< 10⁻³⁰⁰");
+        assert_eq!(pct(0.0234), "2.3 %");
+        assert_eq!(pct(-0.5), "\u{2212}50.0 %");
     }
 
     #[test]

@@ -1,14 +1,14 @@
 //! The directives of `paper/*.md` turned into HTML from the tables, and the Markdown turned into
 //! the page. Every number goes through [`numbers::span`], so the checker can read it back.
 
-use super::compare::{self, Comparison, Pairing, Verdict, Z_AGREE, same};
+use super::compare::{self, Comparison, Pairing, Z_MARK, same};
 use super::directive::{self, Directive, Piece};
 use super::html::{self, attr, block, text};
 use super::numbers::{decimals_for_stderr, fixed, repr, span};
-use super::{Options, ReportError, base64, names, provenance};
+use super::{Options, ReportError, base64, decomposition, names, provenance, steady, verdicts};
 use crate::config::{FigureConfig, Figures};
 use crate::plot::spec::{PlotSpec, SeriesSpec, XVar};
-use crate::table::{self, ReducedRow, TheoryRow};
+use crate::table::{self, ReducedRow, ReplicateRow, TheoryRow};
 use pulldown_cmark::{CowStr, Event, HeadingLevel, Options as MdOptions, Parser, Tag, TagEnd};
 use std::path::{Path, PathBuf};
 
@@ -21,6 +21,9 @@ pub struct FigureInputs {
     pub theory: Option<Vec<TheoryRow>>,
     pub reduced_path: PathBuf,
     pub reduced: Option<Vec<ReducedRow>>,
+    /// The jackknife replicates of the two-time rows (figures with two-time quantities only).
+    pub replicates_path: PathBuf,
+    pub replicates: Option<Vec<ReplicateRow>>,
 }
 
 /// The `.parquet` table if present, else the `.csv`; the `.parquet` path when neither exists.
@@ -30,12 +33,14 @@ fn table_path(data: &Path, section: &str, name: &str) -> PathBuf {
     if !pq.is_file() && csv.is_file() { csv } else { pq }
 }
 
-pub struct Ctx<'a> {
+pub(super) struct Ctx<'a> {
     pub opts: &'a Options,
     pub config: Figures,
     pub figs: Vec<FigureInputs>,
     pub errata: String,
     pub missing: Vec<String>,
+    /// The paper's claims as judged by the verdicts rendered so far (for `{{conclusions}}`).
+    pub claims: Vec<String>,
 }
 
 /// Two-time tables show the MD lag nearest to each of these s (all lags enter the verdict).
@@ -57,6 +62,9 @@ impl<'a> Ctx<'a> {
             let theory = load_table(&theory_path, fc.theory.is_some(), "theory", &fc.name, &mut missing, table::read_theory)?;
             let reduced =
                 load_table(&reduced_path, fc.reduced.is_some(), "reduced", &fc.name, &mut missing, table::read_reduced)?;
+            let two_time = fc.reduced.as_ref().is_some_and(|r| r.quantities.iter().any(|q| q.is_two_time()));
+            let replicates_path = table::replicates_path(&opts.data.join("reduced").join(&rname));
+            let replicates = load_table(&replicates_path, two_time, "jackknife", &fc.name, &mut missing, table::read_replicates)?;
             figs.push(FigureInputs {
                 name: fc.name.clone(),
                 config: fc.clone(),
@@ -65,14 +73,16 @@ impl<'a> Ctx<'a> {
                 theory,
                 reduced_path,
                 reduced,
+                replicates_path,
+                replicates,
             });
         }
         let errata =
             std::fs::read_to_string(&opts.errata).map_err(|e| ReportError::Io { path: opts.errata.clone(), source: e })?;
-        Ok(Ctx { opts, config, figs, errata, missing })
+        Ok(Ctx { opts, config, figs, errata, missing, claims: Vec::new() })
     }
 
-    fn fig(&self, name: &str, d: &Directive) -> Result<&FigureInputs, ReportError> {
+    pub(super) fn fig(&self, name: &str, d: &Directive) -> Result<&FigureInputs, ReportError> {
         self.figs.iter().find(|f| f.name == name).ok_or_else(|| {
             ReportError::Template(format!(
                 "{}: no figure config `{name}` with a [plot] table (have: {})",
@@ -82,7 +92,7 @@ impl<'a> Ctx<'a> {
         })
     }
 
-    fn miss(&mut self, what: String) -> String {
+    pub(super) fn miss(&mut self, what: String) -> String {
         let html = format!("<div class=\"missing\">Missing input: <code>{}</code></div>", text(&what));
         if !self.missing.contains(&what) {
             self.missing.push(what);
@@ -91,14 +101,14 @@ impl<'a> Ctx<'a> {
     }
 }
 
-fn tmpl(e: String) -> ReportError {
+pub(super) fn tmpl(e: String) -> ReportError {
     ReportError::Template(e)
 }
 
 // ---------------------------------------------------------------------------------------------
 // Spans: every number with where it came from
 
-fn md_span(path: &Path, r: &ReducedRow, field: &str, dp: usize) -> String {
+pub(super) fn md_span(path: &Path, r: &ReducedRow, field: &str, dp: usize) -> String {
     let mut a = vec![
         ("t", "reduced".to_string()),
         ("table", path.display().to_string()),
@@ -118,7 +128,7 @@ fn md_span(path: &Path, r: &ReducedRow, field: &str, dp: usize) -> String {
     span("value", &a, v, dp)
 }
 
-fn th_span(path: &Path, route: &str, q: &str, alpha: f64, s: Option<f64>, on_grid: bool, v: f64, dp: usize) -> String {
+pub(super) fn th_span(path: &Path, route: &str, q: &str, alpha: f64, s: Option<f64>, on_grid: bool, v: f64, dp: usize) -> String {
     let mut a = vec![
         ("t", "theory".to_string()),
         ("table", path.display().to_string()),
@@ -138,7 +148,7 @@ fn th_span(path: &Path, route: &str, q: &str, alpha: f64, s: Option<f64>, on_gri
 
 /// The data attributes naming a pairing's tables and series, shared by every checkable number
 /// that compares simulation with theory.
-fn pairing_attrs(fig: &FigureInputs, p: &Pairing) -> Vec<(&'static str, String)> {
+pub(super) fn pairing_attrs(fig: &FigureInputs, p: &Pairing) -> Vec<(&'static str, String)> {
     vec![
         ("table", fig.reduced_path.display().to_string()),
         ("thtable", fig.theory_path.display().to_string()),
@@ -149,7 +159,7 @@ fn pairing_attrs(fig: &FigureInputs, p: &Pairing) -> Vec<(&'static str, String)>
     ]
 }
 
-fn z_span(fig: &FigureInputs, p: &Pairing, alpha: f64, s: Option<f64>, z: f64) -> String {
+pub(super) fn z_span(fig: &FigureInputs, p: &Pairing, alpha: f64, s: Option<f64>, z: f64) -> String {
     let mut a = pairing_attrs(fig, p);
     a.push(("alpha", repr(alpha)));
     if let Some(s) = s {
@@ -158,7 +168,7 @@ fn z_span(fig: &FigureInputs, p: &Pairing, alpha: f64, s: Option<f64>, z: f64) -
     span("z", &a, z, 1)
 }
 
-fn key_span(kind: &str, x: f64, dp: usize) -> String {
+pub(super) fn key_span(kind: &str, x: f64, dp: usize) -> String {
     span(kind, &[("value", repr(x))], x, dp)
 }
 
@@ -166,24 +176,70 @@ fn key_span(kind: &str, x: f64, dp: usize) -> String {
 // What a figure compares: its points series against the theory curves of the same quantity
 
 #[derive(Debug, Clone)]
-struct Model {
-    th_q: String,
-    route: String,
-    label: String,
+pub(super) struct Model {
+    pub th_q: String,
+    pub route: String,
+    pub label: String,
 }
 
 #[derive(Debug, Clone)]
-struct PointsSeries {
-    quantity: String,
-    source: String,
-    alpha: Option<f64>,
-    two_time: bool,
-    models: Vec<Model>,
+pub(super) struct PointsSeries {
+    pub quantity: String,
+    pub source: String,
+    pub alpha: Option<f64>,
+    pub two_time: bool,
+    pub models: Vec<Model>,
     /// Routes left out because they equal another route at every tabulated point.
-    identical: Vec<(String, String)>,
+    pub identical: Vec<(String, String)>,
 }
 
-fn points_series(fig: &FigureInputs) -> Vec<PointsSeries> {
+/// The theory models of a points series: each route of each theory quantity in `th_qs` (the
+/// series' own and its variants drawn in the same panel: `_bgk`, the BGK one-particle moments;
+/// `_eps2`, a normalised curve with the ratio expanded to O(ε²)), leaving out a model equal to an
+/// earlier one everywhere.
+fn models_for(theory: &[TheoryRow], th_qs: &[String], alpha: Option<f64>) -> (Vec<Model>, Vec<(String, String)>) {
+    let mut models: Vec<Model> = Vec::new();
+    let mut identical = Vec::new();
+    let in_scope = |r: &&TheoryRow| alpha.is_none_or(|a| same(a, r.alpha));
+    for tq in th_qs {
+        let rows: Vec<&TheoryRow> = theory.iter().filter(|r| &r.quantity == tq).filter(in_scope).collect();
+        let mut routes: Vec<String> = rows.iter().map(|r| r.route.clone()).collect();
+        routes.sort_by_key(|r| names::route_rank(r));
+        routes.dedup();
+        for route in &routes {
+            let mine: Vec<&&TheoryRow> = rows.iter().filter(|r| &r.route == route).collect();
+            // A model equal to an earlier one everywhere adds a column of the same numbers.
+            if let Some(prev) = models.iter().find(|m| {
+                mine.iter().all(|r| {
+                    theory.iter().any(|o| {
+                        o.route == m.route && o.quantity == m.th_q && same(o.alpha, r.alpha) && o.s == r.s && o.value == r.value
+                    })
+                })
+            }) {
+                let what = |q: &str, r: &str| if q == tq { r.to_string() } else { format!("{r} ({})", names::quantity(q)) };
+                identical.push((what(tq, route), what(&prev.th_q, &prev.route)));
+                continue;
+            }
+            let label = if th_qs.len() == 1 {
+                route.clone()
+            } else if tq.ends_with("_bgk") {
+                format!("BGK {route}")
+            } else if tq.ends_with("_eps2") {
+                format!("{route}, ratio expanded to O(ε²)")
+            } else if th_qs.iter().any(|t| t.ends_with("_bgk")) {
+                format!("JR {route}")
+            } else {
+                format!("{route}, ratio of the O(ε²) forms")
+            };
+            models.push(Model { th_q: tq.clone(), route: route.clone(), label });
+        }
+    }
+    (models, identical)
+}
+
+/// The figure's points series (MD and DSMC), each with the theory curves of its panel, then the
+/// one-time quantities `extra` of its reduced table that no panel draws (source MD, every route).
+pub(super) fn points_series(fig: &FigureInputs, extra: &[String]) -> Vec<PointsSeries> {
     let theory = fig.theory.as_deref().unwrap_or(&[]);
     let mut out: Vec<PointsSeries> = Vec::new();
     for panel in &fig.spec.panels {
@@ -196,40 +252,13 @@ fn points_series(fig: &FigureInputs) -> Vec<PointsSeries> {
             for c in &panel.series {
                 if let SeriesSpec::Curve { quantity: cq, .. } = c
                     && cq != quantity
-                    && cq.trim_end_matches("_bgk") == quantity
+                    && (cq.strip_suffix("_bgk") == Some(quantity) || cq.strip_suffix("_eps2") == Some(quantity))
                     && !th_qs.contains(cq)
                 {
                     th_qs.push(cq.clone());
                 }
             }
-            let has_bgk = th_qs.len() > 1;
-            let mut models = Vec::new();
-            let mut identical = Vec::new();
-            for tq in &th_qs {
-                let rows: Vec<&TheoryRow> =
-                    theory.iter().filter(|r| &r.quantity == tq && alpha.is_none_or(|a| same(a, r.alpha))).collect();
-                let mut routes: Vec<String> = rows.iter().map(|r| r.route.clone()).collect();
-                routes.sort_by_key(|r| names::route_rank(r));
-                routes.dedup();
-                for route in &routes {
-                    let mine: Vec<&&TheoryRow> = rows.iter().filter(|r| &r.route == route).collect();
-                    // A route equal to an earlier one everywhere adds a column of the same numbers.
-                    if let Some(prev) = models.iter().filter(|m: &&Model| &m.th_q == tq).find(|m| {
-                        mine.iter().all(|r| {
-                            rows.iter().any(|o| o.route == m.route && same(o.alpha, r.alpha) && o.s == r.s && o.value == r.value)
-                        })
-                    }) {
-                        identical.push((route.clone(), prev.route.clone()));
-                        continue;
-                    }
-                    let label = match (has_bgk, tq.ends_with("_bgk")) {
-                        (false, _) => route.clone(),
-                        (true, false) => format!("JR {route}"),
-                        (true, true) => format!("BGK {route}"),
-                    };
-                    models.push(Model { th_q: tq.clone(), route: route.clone(), label });
-                }
-            }
+            let (models, identical) = models_for(theory, &th_qs, *alpha);
             out.push(PointsSeries {
                 quantity: quantity.clone(),
                 source: source.clone(),
@@ -240,10 +269,22 @@ fn points_series(fig: &FigureInputs) -> Vec<PointsSeries> {
             });
         }
     }
+    for q in extra {
+        if out.iter().any(|o| &o.quantity == q && o.source == "md") {
+            continue;
+        }
+        let mut th_qs = vec![q.clone()];
+        let bgk = format!("{q}_bgk");
+        if theory.iter().any(|r| r.quantity == bgk) {
+            th_qs.push(bgk);
+        }
+        let (models, identical) = models_for(theory, &th_qs, None);
+        out.push(PointsSeries { quantity: q.clone(), source: "md".into(), alpha: None, two_time: false, models, identical });
+    }
     out
 }
 
-fn pairing(ps: &PointsSeries, m: &Model, s_range: Option<(f64, f64)>) -> Pairing {
+pub(super) fn pairing(ps: &PointsSeries, m: &Model, s_range: Option<(f64, f64)>) -> Pairing {
     Pairing {
         source: ps.source.clone(),
         quantity: ps.quantity.clone(),
@@ -257,7 +298,7 @@ fn pairing(ps: &PointsSeries, m: &Model, s_range: Option<(f64, f64)>) -> Pairing
 fn z_cell(fig: &FigureInputs, p: &Pairing, pt: &compare::Point) -> String {
     match pt.z {
         Some(z) => {
-            let class = if z.abs() < Z_AGREE { "z-ok" } else { "z-bad" };
+            let class = if z.abs() < Z_MARK { "z-ok" } else { "z-bad" };
             format!("<td class=\"{class}\">{}</td>", z_span(fig, p, pt.alpha, pt.s, z))
         }
         None => "<td>—</td>".into(),
@@ -278,7 +319,7 @@ fn th_cell(fig: &FigureInputs, m: &Model, pt: &compare::Point, theory: &[TheoryR
     }
 }
 
-fn md_cells(fig: &FigureInputs, r: &ReducedRow) -> String {
+pub(super) fn md_cells(fig: &FigureInputs, r: &ReducedRow) -> String {
     let dp = decimals_for_stderr(r.stderr.unwrap_or(0.0));
     let err = match r.stderr {
         Some(_) => format!(" <span class=\"pm\">±</span> {}", md_span(&fig.reduced_path, r, "stderr", dp)),
@@ -288,7 +329,8 @@ fn md_cells(fig: &FigureInputs, r: &ReducedRow) -> String {
 }
 
 fn table_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> {
-    d.only(1..=1, &[]).map_err(tmpl)?;
+    d.only(1..=1, &["extra"]).map_err(tmpl)?;
+    let extra: Vec<String> = d.opts.get("extra").map(|e| e.split(',').map(str::to_string).collect()).unwrap_or_default();
     let name = d.arg(0, "figure").map_err(tmpl)?.to_string();
     let fig = ctx.fig(&name, d)?;
     let (Some(theory), Some(reduced)) = (fig.theory.clone(), fig.reduced.clone()) else {
@@ -305,7 +347,7 @@ fn table_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> 
     let fig = ctx.fig(&name, d)?;
     let num = names::figure_number(&name);
     let mut out = String::new();
-    for ps in points_series(fig) {
+    for ps in points_series(fig, &extra) {
         let comps: Vec<Comparison> =
             ps.models.iter().map(|m| compare::compare(&reduced, &theory, &pairing(&ps, m, None))).collect();
         let qn = names::quantity(&ps.quantity);
@@ -404,7 +446,7 @@ fn table_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> 
         let id = format!("tab-{name}-{}{}", ps.quantity, ps.alpha.map(|a| format!("-{}", fixed(a, 2))).unwrap_or_default());
         out += &format!(
             "<table class=\"data\" id=\"{}\"><caption><b>Table {num}{}.</b> {}{} from <code>{}</code> against theory from <code>{}</code>. \
-             z = (MD − theory)/stderr; |z| ≥ {Z_AGREE} in red.{subset}{identical}</caption><thead>{head1}</tr>{head2}</tr></thead><tbody>{rows}</tbody></table>\n",
+             z = (MD − theory)/stderr; |z| ≥ {Z_MARK} in red.{subset}{identical}</caption><thead>{head1}</tr>{head2}</tr></thead><tbody>{rows}</tbody></table>\n",
             attr(&id),
             text(&format!("·{qn}{at}")),
             text(&qn),
@@ -414,140 +456,6 @@ fn table_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> 
         );
     }
     Ok(block(&out))
-}
-
-// ---------------------------------------------------------------------------------------------
-// Verdicts
-
-fn verdict_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> {
-    d.only(1..=1, &["expect", "s_min", "s_max"]).map_err(tmpl)?;
-    let name = d.arg(0, "figure").map_err(tmpl)?.to_string();
-    let (smin, smax) = (d.opt_f64("s_min").map_err(tmpl)?, d.opt_f64("s_max").map_err(tmpl)?);
-    let s_range = (smin.is_some() || smax.is_some()).then(|| (smin.unwrap_or(f64::NEG_INFINITY), smax.unwrap_or(f64::INFINITY)));
-    let mut expect: Vec<(String, String, bool)> = Vec::new();
-    if let Some(e) = d.opts.get("expect") {
-        for item in e.split(',') {
-            let (key, claim) = item
-                .split_once(':')
-                .ok_or_else(|| tmpl(format!("{}: expect items are `quantity@route:agrees|deviates`, got `{item}`", d.at())))?;
-            if claim != "agrees" && claim != "deviates" {
-                return Err(tmpl(format!("{}: claim must be `agrees` or `deviates`, got `{claim}`", d.at())));
-            }
-            let (q, r) =
-                key.split_once('@').ok_or_else(|| tmpl(format!("{}: expect key `{key}` must be quantity@route", d.at())))?;
-            expect.push((q.to_string(), r.to_string(), false));
-            expect.last_mut().expect("pushed").2 = claim == "agrees";
-        }
-    }
-    let fig = ctx.fig(&name, d)?;
-    let (Some(theory), Some(reduced)) = (fig.theory.as_deref(), fig.reduced.as_deref()) else {
-        let s = ctx.miss(format!("tables of {name} (see above): no verdict without them"));
-        return Ok(block(&s));
-    };
-    let mut items = String::new();
-    let (mut held, mut claims) = (0, 0);
-    let mut used_expect = vec![false; expect.len()];
-    for ps in points_series(fig) {
-        for m in &ps.models {
-            let p = pairing(&ps, m, s_range);
-            let c = compare::compare(reduced, theory, &p);
-            let (k, n) = c.counts();
-            let v = c.verdict();
-            let qn = names::quantity(&ps.quantity);
-            let at = ps.alpha.map(|a| format!(" at α = {}", fixed(a, 2))).unwrap_or_default();
-            let unit = if ps.two_time { "lags" } else { "values of α" };
-            let worst = match c.worst() {
-                Some((pt, z)) => format!(
-                    "; largest |z| = {} at {}",
-                    z_span(fig, &p, pt.alpha, pt.s, z.abs()).replacen("data-kind=\"z\"", "data-kind=\"z\" data-abs=\"1\"", 1),
-                    match pt.s {
-                        Some(s) => format!("s = {}", key_span("s", s, 2)),
-                        None => format!("α = {}", key_span("alpha", pt.alpha, 2)),
-                    }
-                ),
-                None => String::new(),
-            };
-            let off: Vec<String> = c
-                .scored()
-                .filter(|(_, z)| z.abs() >= Z_AGREE)
-                .map(|(pt, _)| match pt.s {
-                    Some(_) => String::new(),
-                    None => key_span("alpha", pt.alpha, 2),
-                })
-                .filter(|s| !s.is_empty())
-                .collect();
-            let off = if !ps.two_time && !off.is_empty() && off.len() < n {
-                format!("; |z| ≥ {Z_AGREE} at α = {}", off.join(", "))
-            } else {
-                String::new()
-            };
-            let unscored = if c.unscored() > 0 {
-                format!("; {} point(s) without theory or error bar not scored", c.unscored())
-            } else {
-                String::new()
-            };
-            let mut claim = String::new();
-            if let Some(i) = expect.iter().position(|(q, r, _)| q == &m.th_q && r == &m.route) {
-                used_expect[i] = true;
-                let agrees = expect[i].2;
-                let holds = if agrees { v == Verdict::Agrees } else { matches!(v, Verdict::Partial | Verdict::Disagrees) };
-                claims += 1;
-                if holds {
-                    held += 1;
-                }
-                claim = format!(
-                    " — the paper says it {}: <span class=\"{}\">{}</span>",
-                    if agrees { "agrees" } else { "deviates" },
-                    if holds { "claim-ok" } else { "claim-no" },
-                    if holds { "reproduced" } else { "not reproduced" }
-                );
-            }
-            let mut a = pairing_attrs(fig, &p);
-            a.push(("k", k.to_string()));
-            a.push(("n", n.to_string()));
-            a.push(("verdict", v.name().to_string()));
-            if let Some(al) = p.alpha {
-                a.push(("alpha", repr(al)));
-            }
-            if let Some((lo, hi)) = s_range {
-                a.push(("smin", repr(lo)));
-                a.push(("smax", repr(hi)));
-            }
-            let attrs: String = a.iter().map(|(k, v)| format!(" data-{k}=\"{}\"", attr(v))).collect();
-            items += &format!(
-                "<li data-kind=\"verdict\"{attrs}><span class=\"badge {}\">{}</span> {}{} against <em>{}</em>: |z| &lt; {Z_AGREE} at {k}/{n} {unit}{worst}{off}{unscored}{claim}.</li>",
-                v.name(),
-                v.name(),
-                text(&qn),
-                text(&at),
-                text(&m.label)
-            );
-        }
-    }
-    for (i, (q, r, _)) in expect.iter().enumerate() {
-        if !used_expect[i] {
-            return Err(tmpl(format!("{}: expect names {q}@{r}, which figure {name} does not compare", d.at())));
-        }
-    }
-    let range = match s_range {
-        Some((lo, hi)) => format!(
-            " Only lags with {} ≤ s ≤ {} are scored.",
-            if lo.is_finite() { fixed(lo, 1) } else { "−∞".into() },
-            if hi.is_finite() { fixed(hi, 1) } else { "∞".into() }
-        ),
-        None => String::new(),
-    };
-    let summary = if claims > 0 {
-        format!(" Of the paper's {claims} claims about this figure, {held} {} reproduced.", if held == 1 { "is" } else { "are" })
-    } else {
-        String::new()
-    };
-    Ok(block(&format!(
-        "<div class=\"verdict\" id=\"verdict-{name}\"><strong>Verdict (computed).</strong> Rule: <em>agrees</em> if |z| &lt; {Z_AGREE} at ≥ {:.0} % of the points, \
-         <em>partial</em> at ≥ {:.0} %, otherwise <em>disagrees</em>.{range}{summary}<ul>{items}</ul></div>",
-        compare::FRAC_AGREE * 100.0,
-        compare::FRAC_PARTIAL * 100.0
-    )))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -879,7 +787,7 @@ fn routes_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError>
                     r += &match compare::z(m.value, th, m.stderr) {
                         Some(z) => format!(
                             "<td class=\"{}\">{}</td>",
-                            if z.abs() < Z_AGREE { "z-ok" } else { "z-bad" },
+                            if z.abs() < Z_MARK { "z-ok" } else { "z-bad" },
                             z_span(fig, &p, alpha, s, z)
                         ),
                         None => "<td>—</td>".into(),
@@ -1240,7 +1148,11 @@ pub fn render(opts: &Options) -> Result<Page, ReportError> {
                 let h = match d.name.as_str() {
                     "figure" => figure_directive(&mut ctx, &d),
                     "table" => table_directive(&mut ctx, &d),
-                    "verdict" => verdict_directive(&mut ctx, &d),
+                    "verdict" => verdicts::verdict_directive(&mut ctx, &d),
+                    "conclusions" => verdicts::conclusions_directive(&mut ctx, &d),
+                    "diagnosis" => verdicts::diagnosis_directive(&mut ctx, &d),
+                    "steady" => steady::steady_directive(&mut ctx, &d),
+                    "decomposition" => decomposition::decomposition_directive(&mut ctx, &d),
                     "value" => value_directive(&mut ctx, &d),
                     "reldiff" => reldiff_directive(&mut ctx, &d),
                     "z" => z_directive(&mut ctx, &d),
