@@ -215,7 +215,7 @@ fn fixture(name: &str) -> Fixture {
     std::fs::create_dir_all(dir.join("data/provenance")).unwrap();
     std::fs::write(
         dir.join("data/provenance/timings.tsv"),
-        "predict\t3.5\t0\nsimulate-paper\t612.25\t0\nreduce-paper\t40\t0\nsimulate-paper\t598.5\t0\n",
+        "predict\t3.5\t0\nsimulate-paper\t612.25\t0\nreduce-paper\t40\t0\nsimulate-paper\t598.5\t0\npaper-quick\t2.7\t1\n",
     )
     .unwrap();
     let opts = Options {
@@ -291,7 +291,15 @@ fn synthetic_report_renders_and_passes_its_own_check() {
     println!("synthetic page: {} ({} bytes)", keep.display(), html.len());
     println!("synthetic page: {} bytes, {:?}, {} data URIs, {} links", sum.bytes, sum.by_kind, sum.data_uris, sum.links);
     assert!(sum.by_kind["value"] > 300 && sum.by_kind["z"] > 300 && sum.by_kind["verdict"] >= 20, "{:?}", sum.by_kind);
-    assert_eq!(sum.by_kind["timing"], 2 + 2 * 3, "two inline stage times, three table rows of seconds and minutes");
+    assert_eq!(sum.by_kind["timing"], 2 + 2 * 4, "two inline stage times, four table rows of seconds and minutes");
+    // `paper` runs inside `scripts/timed`, which appends its own line after the page is written:
+    // the check reads the records the page was rendered from (after an earlier failed run, the
+    // page shows that failure and the check must not see the new success instead)
+    let tsv = fx.opts.data.join("provenance/timings.tsv");
+    let mut t = std::fs::read_to_string(&tsv).unwrap();
+    t.push_str("paper-quick\t2.2\t0\n");
+    std::fs::write(&tsv, t).unwrap();
+    check::check(html, &fx.dir).unwrap_or_else(|e| panic!("after the stage's own line: {}", e.join("\n")));
     assert!(sum.by_kind["sources"] >= 6, "the diagnosis compares MD with DSMC: {:?}", sum.by_kind);
     // The verdicts follow the deviations the synthetic MD was built with.
     assert_eq!(verdict_of(html, "c4", "c4", "paper"), "differs");
@@ -307,8 +315,11 @@ fn synthetic_report_renders_and_passes_its_own_check() {
     assert!(html[c..].contains("data-q=\"B33_0\""), "every claim is gathered in the conclusions");
     // The longest successful run of a stage is shown (its cost from scratch), not a later,
     // shorter (e.g. cached) rerun.
-    assert!(html.contains("data-stage=\"simulate-paper\">612</span>"), "longest simulate time");
-    assert!(!html.contains("data-stage=\"simulate-paper\">599</span>"), "a shorter rerun must not hide the full run");
+    assert!(html.contains("data-stage=\"simulate-paper\" data-rows=\"5\">612</span>"), "longest simulate time");
+    assert!(
+        !html.contains("data-stage=\"simulate-paper\" data-rows=\"5\">599</span>"),
+        "a shorter rerun must not hide the full run"
+    );
 }
 
 #[test]

@@ -320,28 +320,20 @@ impl Prediction<'_> {
     /// divided by B_ii(0) as a series and truncated, the other reading of the paper's O(eps^2)
     /// (the ratio of the truncated forms is [`Quantity::B22_s_norm`]). It is 1 at s = 0 and
     /// differs from that ratio at O(eps^4). `exact` truncates nothing, so there it is the plain
-    /// ratio; `printed` expands the printed `b22s`/`b33s` over the printed `predictionB`.
+    /// ratio. The paper prints no expanded ratio, so `printed` has none ([`Prediction::printed_differs`]).
     pub fn b_s_norm_expanded(&self, i: usize, s: f64) -> f64 {
-        match (&self.exact, self.route) {
-            (Some(_), _) => self.b_s(s)[(i, i)] / self.b_s(0.0)[(i, i)],
-            (None, Route::Printed) => {
-                let (h, c, sn) = if i == 1 { printed::b22s() } else { printed::b33s() };
-                let b0 = printed::b0().into_iter().find(|e| e.0 == i && e.1 == i).map(|e| e.2).expect("a printed diagonal");
-                let r = |x: Series| (x / b0.clone()).truncate(PAPER_ORDER);
-                self.printed_bs((r(h), r(c), r(sn)), s)
-            }
-            _ => {
-                let l = self.lambda();
-                let amp = &self.theory.amplitudes;
-                let b0 = (1..4).fold(amp[0][i][i].clone(), |acc, k| acc + amp[k][i][i].clone());
-                (0..4)
-                    .map(|k| {
-                        let r = (amp[k][i][i].clone() / b0.clone()).truncate(PAPER_ORDER);
-                        (self.ser(&r, PAPER_ORDER) * (-l[k] * s).exp()).re
-                    })
-                    .sum()
-            }
+        if self.exact.is_some() {
+            return self.b_s(s)[(i, i)] / self.b_s(0.0)[(i, i)];
         }
+        let l = self.lambda();
+        let amp = &self.theory.amplitudes;
+        let b0 = (1..4).fold(amp[0][i][i].clone(), |acc, k| acc + amp[k][i][i].clone());
+        (0..4)
+            .map(|k| {
+                let r = (amp[k][i][i].clone() / b0.clone()).truncate(PAPER_ORDER);
+                (self.ser(&r, PAPER_ORDER) * (-l[k] * s).exp()).re
+            })
+            .sum()
     }
     fn printed_bs(&self, (h, c, sn): (Series, Series, Series), s: f64) -> f64 {
         let l = self.lambda();
@@ -406,6 +398,9 @@ impl Prediction<'_> {
 
     /// Whether the printed expression of `q` differs from the derived one.
     pub fn printed_differs(&self, q: Quantity) -> bool {
+        if matches!(q, Quantity::B22_s_norm_eps2 | Quantity::B33_s_norm_eps2) {
+            return false;
+        }
         let paper = Prediction { route: Route::Paper, exact: None, ..self.clone() };
         let printed = Prediction { route: Route::Printed, exact: None, ..self.clone() };
         // compare at a few eps: the expressions are polynomials of low degree in eps

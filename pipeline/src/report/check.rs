@@ -233,7 +233,13 @@ fn check_element(t: &mut Tables, e: &Element) -> Result<(), String> {
         "timing" => {
             let f = get(e, "file")?;
             let text = std::fs::read_to_string(f).map_err(|x| format!("{f}: {x}"))?;
-            let all = provenance::parse_timings(&text)?;
+            let mut all = provenance::parse_timings(&text)?;
+            // only the records the page was rendered from (later runs append to the file)
+            let rows: usize = get(e, "rows")?.parse().map_err(|_| "bad data-rows")?;
+            if rows > all.len() {
+                return Err(format!("{f}: the page read {rows} timing records, the file has {}", all.len()));
+            }
+            all.truncate(rows);
             let stage = get(e, "stage")?;
             let (last, _) = provenance::latest(&all)
                 .into_iter()

@@ -228,6 +228,8 @@ fn models_for(theory: &[TheoryRow], th_qs: &[String], alpha: Option<f64>) -> (Ve
                 format!("{route}, ratio expanded to O(ε²)")
             } else if th_qs.iter().any(|t| t.ends_with("_bgk")) {
                 format!("JR {route}")
+            } else if route == "exact" {
+                route.clone()
             } else {
                 format!("{route}, ratio of the O(ε²) forms")
             };
@@ -857,17 +859,22 @@ fn load_timings(ctx: &mut Ctx) -> Result<Option<Vec<provenance::Timing>>, Report
     }
 }
 
-fn timing_span(opts: &Options, stage: &str, secs: f64) -> String {
-    span("timing", &[("file", timings_path(opts).display().to_string()), ("stage", stage.to_string())], secs, 0)
+/// A stage time, with the number of timing records the page read (`rows`): the checker reads the
+/// same records, so a stage that appends its own line later (`paper` itself) cannot make the
+/// page and its check disagree.
+fn timing_span(opts: &Options, stage: &str, secs: f64, rows: usize) -> String {
+    let attrs = [("file", timings_path(opts).display().to_string()), ("stage", stage.to_string()), ("rows", rows.to_string())];
+    span("timing", &attrs, secs, 0)
 }
 
-fn timing_minutes_span(opts: &Options, stage: &str, secs: f64) -> String {
-    span(
-        "timing",
-        &[("file", timings_path(opts).display().to_string()), ("stage", stage.to_string()), ("scale", "60".into())],
-        secs / 60.0,
-        1,
-    )
+fn timing_minutes_span(opts: &Options, stage: &str, secs: f64, rows: usize) -> String {
+    let attrs = [
+        ("file", timings_path(opts).display().to_string()),
+        ("stage", stage.to_string()),
+        ("scale", "60".into()),
+        ("rows", rows.to_string()),
+    ];
+    span("timing", &attrs, secs / 60.0, 1)
 }
 
 fn timings_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> {
@@ -880,13 +887,14 @@ fn timings_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError
         return Ok(block(&format!("<div class=\"missing\">Missing input: <code>{}</code></div>", text(&m))));
     };
     let mach = provenance::machine();
+    let n = t.len();
     let mut rows = String::new();
     for (t, _) in provenance::latest(&t) {
         rows += &format!(
             "<tr><td class=\"l\"><code>{}</code></td><td>{}</td><td>{}</td><td class=\"l\">{}</td></tr>",
             text(&t.stage),
-            timing_span(ctx.opts, &t.stage, t.seconds),
-            timing_minutes_span(ctx.opts, &t.stage, t.seconds),
+            timing_span(ctx.opts, &t.stage, t.seconds, n),
+            timing_minutes_span(ctx.opts, &t.stage, t.seconds, n),
             if t.exit == 0 { "ok".to_string() } else { format!("failed (exit status <code>{}</code>)", t.exit) }
         );
     }
@@ -903,7 +911,7 @@ fn stage_time_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportEr
     let stage = d.arg(0, "stage").map_err(tmpl)?.to_string();
     let Some(t) = load_timings(ctx)? else { return Ok("<span class=\"missing\">(timings missing)</span>".into()) };
     match provenance::latest(&t).into_iter().find(|(x, _)| x.stage == stage) {
-        Some((x, _)) => Ok(format!("{} s", timing_span(ctx.opts, &stage, x.seconds))),
+        Some((x, _)) => Ok(format!("{} s", timing_span(ctx.opts, &stage, x.seconds, t.len()))),
         None => Ok(format!("<span class=\"missing\">(no timing recorded for stage <code>{}</code>)</span>", text(&stage))),
     }
 }

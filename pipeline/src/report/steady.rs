@@ -98,16 +98,16 @@ pub(super) fn steady_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, R
     Ok(block(&format!(
         "<table class=\"data steady\" id=\"steady-state\"><caption>The steady state of the runs, from <code>{}</code> \
          (a = {}, n = {}). Theory (computed by the <code>theory</code> crate when the page is built): the Boltzmann equation with Grad's closure and the Jenkins–Richman distribution (routes <code>paper</code>, O(ε²), and \
-         <code>exact</code>). MD collides χ = {} times more often than the Boltzmann gas at n = {} (the Enskog factor, packing \
-         fraction {}), so its T_s is about T_s(Boltzmann)/χ² ({} % below DSMC) and its collision rate per unit s about χ times DSMC's. \
-         A Maxwellian gives √(2π) = {} collisions per particle per unit s. P is the kinetic part only (⟨V_iV_j⟩/T_s); MD's collisional \
+         <code>exact</code>). At n = {} the Enskog factor of the equilibrium fluid is χ = {} (packing \
+         fraction {}): the collision rate alone would put MD's T_s at T_s(Boltzmann)/χ², {} % below DSMC, and its collisions per unit s \
+         at χ times DSMC's; the last column shows what MD does. A Maxwellian gives √(2π) = {} collisions per particle per unit s. P is the kinetic part only (⟨V_iV_j⟩/T_s); MD's collisional \
          transfer is not included.</caption><thead><tr><th class=\"l\"></th><th class=\"l\">quantity</th><th>theory (paper)</th>\
          <th>theory (exact)</th><th>MD</th><th>DSMC</th><th>MD/DSMC − 1</th></tr></thead><tbody>{rows}</tbody></table>",
         text(&fig.reduced_path.display().to_string()),
         super::numbers::repr(cond.shear_rate),
         fixed(density, 2),
-        fixed(chi, 4),
         fixed(density, 2),
+        fixed(chi, 4),
         fixed(packing_fraction(density), 4),
         fixed(100.0 * (1.0 - 1.0 / (chi * chi)), 1),
         fixed(BOLTZMANN_COLLISIONS_PER_S, 4)

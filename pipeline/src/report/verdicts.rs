@@ -167,8 +167,8 @@ fn verdict_item(
         text(&qn),
         text(&at),
         text(&m.label),
-        significance_text(sc),
-        size_text(sc),
+        text(&significance_text(sc)),
+        text(&size_text(sc)),
         at_text(sc.size_at),
         at_text(sc.worst_at),
         v = sc.verdict.name(),
@@ -374,7 +374,7 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
                 "<td class=\"l\" data-kind=\"sources\"{}><span class=\"badge {v}\">{v}</span> {}, p = {}</td>",
                 attrs_html(&a),
                 pct(sc.size),
-                fmt_p(sc.significance.p_value),
+                text(&fmt_p(sc.significance.p_value)),
                 v = sc.verdict.name()
             );
             let mut th_cells = String::new();
@@ -394,7 +394,7 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
                                     "<td class=\"l\" data-kind=\"verdict\"{}><span class=\"badge {v}\">{v}</span> {}, p = {}</td>",
                                     attrs_html(&verdict_attrs(fig, &p, &sc)),
                                     pct(sc.size),
-                                    fmt_p(sc.significance.p_value),
+                                    text(&fmt_p(sc.significance.p_value)),
                                     v = sc.verdict.name()
                                 )
                             }
