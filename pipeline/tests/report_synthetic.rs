@@ -336,6 +336,23 @@ fn tampering_with_the_page_or_a_table_fails_the_check() {
     let bad = format!("{}{bumped}{}", &html[..open], &html[close..]);
     let errs = check::check(&bad, &fx.dir).unwrap_err();
     assert!(errs.iter().any(|e| e.contains("the table gives")), "{errs:?}");
+    // 1b. the same for every kind of derived number: MD − DSMC (relative and z), MD − theory,
+    // and a theory value computed when the page is built
+    for kind in ["mdrel", "zsrc", "mdth", "theory"] {
+        let i = html.find(&format!("data-kind=\"{kind}\"")).unwrap_or_else(|| panic!("a {kind} number"));
+        let open = i + html[i..].find('>').unwrap() + 1;
+        let close = open + html[open..].find('<').unwrap();
+        let bad = format!("{}{}{}", &html[..open], "123.4", &html[close..]);
+        let errs = check::check(&bad, &fx.dir).unwrap_err();
+        assert!(errs.iter().any(|e| e.contains(&format!("({kind} ")) && e.contains("gives")), "{kind}: {errs:?}");
+    }
+    // ... and the MD − DSMC verdict of the diagnosis
+    let i = html.find("data-kind=\"sources\"").expect("a diagnosis cell");
+    let j = i + html[i..].find("data-verdict=\"").unwrap() + 14;
+    let k = j + html[j..].find('"').unwrap();
+    let other = if &html[j..k] == "differs" { "agrees" } else { "differs" };
+    let bad = format!("{}{other}{}", &html[..j], &html[k..]);
+    assert!(check::check(&bad, &fx.dir).unwrap_err().iter().any(|e| e.contains("(sources ") && e.contains("the tables give")));
     // 2. an untagged number slipped into a data table
     assert!(html.contains("<td>—</td>"), "a dash cell");
     let j = html.replacen("<td>—</td>", "<td>1.25</td>", 1);
