@@ -10,7 +10,8 @@
 //! Modules, in the order of the paper: [`steady`] (Sec. IV C, M), [`modes`]
 //! (eigenvalues, left eigenvectors, xi, Q), [`collision`] (T_ij, App. C),
 //! [`moments`] (`momentos`, BGK), [`correlations`] (`ec:124`, `defB`, `aiajt`),
-//! [`printed`] (the paper's expressions as printed, for comparison only).
+//! [`printed`] (the paper's expressions as printed, for comparison only), [`measured`] (the
+//! correlation system fed by a simulated steady state: T_ij from pairs of sampled velocities).
 //! [`series`] and [`field`] make the same derivation run on numbers (`exact`)
 //! and on eps-series (`paper`).
 
@@ -25,6 +26,7 @@ mod api;
 pub mod collision;
 pub mod correlations;
 pub mod field;
+pub mod measured;
 pub mod modes;
 pub mod moments;
 pub mod printed;

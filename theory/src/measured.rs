@@ -1,0 +1,104 @@
+//! The `measured` route: the correlation system of Sec. V (`ec:124`, solved as on the `exact`
+//! route) with its one-particle inputs taken from a simulated steady state instead of the
+//! Jenkins–Richman distribution: the collision integrals T_ij of eq. `tij`, estimated over pairs
+//! of sampled velocities ([`t_estimate`]), the moments ⟨b_i b_j|χ⟩ of eq. `defB`, and P_xy,s,
+//! P_yy,s in C_13 = −P_xy,s/2, C_14 = −P_yy,s/2. The modes (λ_k and the left eigenvectors ξ_k of
+//! the Grad model, eq. `barxiv3`) stay the theory's: what the route leaves is the closure
+//! `aprox2` and the mode structure, so it tells how much of a gap the one-particle distribution
+//! explains. Velocities are in units of v_s (c = V/v_s), times in units of s.
+
+use crate::TheoryError;
+use crate::api::Theory;
+use crate::collision::{b_fn, collide};
+use crate::correlations::solve_c;
+use crate::field::{C64, Mat4};
+use crate::quadrature::gauss_legendre;
+
+/// Gauss–Legendre nodes over the half circle of impact directions: the integrand is a
+/// trigonometric polynomial of degree at most 5, integrated to round-off.
+const ANGLE_NODES: usize = 24;
+
+/// The one-particle inputs of the route, measured (velocities in units of v_s).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeasuredInputs {
+    /// T_ij of eq. `tij` for i, j over b = (1, c², c_x c_y, c_y²).
+    pub t: [[f64; 4]; 4],
+    /// ⟨b_i b_j|χ⟩.
+    pub moments: [[f64; 4]; 4],
+    /// P_xy,s/(n T_s) and P_yy,s/(n T_s) (kinetic).
+    pub pxy: f64,
+    pub pyy: f64,
+}
+
+/// The σ-integrated collision kernel of eq. `tij`,
+/// K_ij(c1, c2) = ∫dσ Θ(σ·g)(σ·g)[b_i(c1') b_j(c2') − b_i(c1) b_j(c2)], g = c1 − c2, with the
+/// post-collisional velocities of eq. `collisionRule`; T_ij is its mean over χ(c1)χ(c2).
+pub fn collision_kernel(c1: (f64, f64), c2: (f64, f64), alpha: f64) -> [[f64; 4]; 4] {
+    let g = (c1.0 - c2.0, c1.1 - c2.1);
+    let gn = (g.0 * g.0 + g.1 * g.1).sqrt();
+    let mut k = [[0.0; 4]; 4];
+    if gn == 0.0 {
+        return k;
+    }
+    let phi = g.1.atan2(g.0);
+    let (us, ws) = gauss_legendre(ANGLE_NODES, -std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2);
+    let before: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| b_fn(i, c1.0, c1.1) * b_fn(j, c2.0, c2.1)));
+    for (u, w) in us.iter().zip(&ws) {
+        let s = ((phi + u).cos(), (phi + u).sin());
+        let sg = gn * u.cos();
+        let (p1, p2) = collide(c1, c2, s, alpha);
+        for i in 0..4 {
+            let bi = b_fn(i, p1.0, p1.1);
+            for j in 0..4 {
+                k[i][j] += w * sg * (bi * b_fn(j, p2.0, p2.1) - before[i][j]);
+            }
+        }
+    }
+    k
+}
+
+/// T_ij estimated from one set of velocities drawn from χ (one snapshot of a simulated steady
+/// state, units of v_s): the mean of K_ij over the given pairs of distinct particles, each pair
+/// taken in both roles (c1, c2) and (c2, c1), so that the estimate is symmetric like T_ij itself.
+pub fn t_estimate(velocities: &[(f64, f64)], pairs: &[(usize, usize)], alpha: f64) -> [[f64; 4]; 4] {
+    let mut t = [[0.0; 4]; 4];
+    for &(a, b) in pairs {
+        let (kab, kba) =
+            (collision_kernel(velocities[a], velocities[b], alpha), collision_kernel(velocities[b], velocities[a], alpha));
+        for i in 0..4 {
+            for j in 0..4 {
+                t[i][j] += 0.5 * (kab[i][j] + kba[i][j]);
+            }
+        }
+    }
+    let n = pairs.len().max(1) as f64;
+    t.map(|row| row.map(|x| x / n))
+}
+
+/// Pairs (k, k + d mod n) for d = 1..=per_particle: n·per_particle distinct unordered pairs.
+pub fn neighbour_pairs(n: usize, per_particle: usize) -> Vec<(usize, usize)> {
+    (1..=per_particle.min(n.saturating_sub(1) / 2)).flat_map(|d| (0..n).map(move |k| (k, (k + d) % n))).collect()
+}
+
+/// B(0) of eq. `defB` on the `measured` route: C from `ec:124` with the exact-in-α modes of the
+/// Grad model and the measured T_ij, C_1j = (−1, −1, −P_xy/2, −P_yy/2), plus the measured moments.
+pub fn measured_b0(theory: &Theory, alpha: f64, inputs: &MeasuredInputs) -> Result<[[f64; 4]; 4], TheoryError> {
+    if !(alpha > 0.0 && alpha < 1.0) {
+        return Err(TheoryError::AlphaOutOfRange(alpha));
+    }
+    let d = theory.exact(alpha);
+    let c = |x: f64| C64::new(x, 0.0);
+    let t: Mat4<C64> = std::array::from_fn(|i| std::array::from_fn(|j| c(inputs.t[i][j])));
+    let c1 = [c(-1.0), c(-1.0), c(-0.5 * inputs.pxy), c(-0.5 * inputs.pyy)];
+    let cm = solve_c(&d.q, &d.lambda, &t, &c1);
+    let mut b = [[0.0; 4]; 4];
+    for i in 0..4 {
+        for j in 0..4 {
+            if !cm[i][j].re.is_finite() {
+                return Err(TheoryError::Numerical(format!("measured route: C_{}{} is not finite", i + 1, j + 1)));
+            }
+            b[i][j] = inputs.moments[i][j] + cm[i][j].re;
+        }
+    }
+    Ok(b)
+}

@@ -1,0 +1,199 @@
+//! The `measured` route's kernels: the σ-integrated collision kernel against the `bgmr04`
+//! closed form and against a brute-force sum over impact directions; the pair estimator of T_ij
+//! on velocities drawn from the Jenkins–Richman distribution against a quadrature of the same
+//! density, which in turn approaches the closed-form T_ij like ε³; and the route fed with the Jenkins–Richman inputs reproduces the `exact` route.
+
+use rand::RngExt;
+use rand::SeedableRng;
+use rand::rngs::Xoshiro256PlusPlus;
+use rand_distr::{Distribution, Normal};
+use theory::collision::{b_fn, collide, jr_phi, t_closed_form};
+use theory::measured::{MeasuredInputs, collision_kernel, measured_b0, neighbour_pairs, t_estimate};
+use theory::printed::t0_c1sq_c2sq_d2;
+use theory::quadrature::{gauss_legendre, gauss_normal};
+use theory::{Conditions, Quantity, Route, Theory};
+
+fn points() -> Vec<((f64, f64), (f64, f64))> {
+    let mut r = Xoshiro256PlusPlus::seed_from_u64(5);
+    let n = Normal::new(0.0, 0.8).unwrap();
+    (0..40).map(|_| ((n.sample(&mut r), n.sample(&mut r)), (n.sample(&mut r), n.sample(&mut r)))).collect()
+}
+
+#[test]
+fn kernel_matches_the_bgmr04_closed_form_for_c1sq_c2sq() {
+    for &alpha in &[0.5, 0.8, 0.95, 1.0] {
+        for (c1, c2) in points() {
+            let k = collision_kernel(c1, c2, alpha)[1][1];
+            let want = t0_c1sq_c2sq_d2(c1, c2, alpha);
+            assert!((k - want).abs() <= 1e-10 * (1.0 + want.abs()), "alpha {alpha}: {k} vs {want}");
+        }
+    }
+}
+
+#[test]
+fn kernel_matches_a_brute_force_sum_over_directions() {
+    let m = 20_000;
+    for (c1, c2) in points().into_iter().take(6) {
+        let alpha = 0.7;
+        let mut want = [[0.0; 4]; 4];
+        for n in 0..m {
+            let th = 2.0 * std::f64::consts::PI * (n as f64 + 0.5) / m as f64;
+            let s = (th.cos(), th.sin());
+            let sg = s.0 * (c1.0 - c2.0) + s.1 * (c1.1 - c2.1);
+            if sg <= 0.0 {
+                continue;
+            }
+            let (p1, p2) = collide(c1, c2, s, alpha);
+            for i in 0..4 {
+                for j in 0..4 {
+                    want[i][j] += 2.0 * std::f64::consts::PI / m as f64
+                        * sg
+                        * (b_fn(i, p1.0, p1.1) * b_fn(j, p2.0, p2.1) - b_fn(i, c1.0, c1.1) * b_fn(j, c2.0, c2.1));
+                }
+            }
+        }
+        let k = collision_kernel(c1, c2, alpha);
+        for i in 0..4 {
+            for j in 0..4 {
+                assert!(
+                    (k[i][j] - want[i][j]).abs() < 1e-4 * (1.0 + want[i][j].abs()),
+                    "({i},{j}): {} vs {}",
+                    k[i][j],
+                    want[i][j]
+                );
+            }
+        }
+    }
+}
+
+/// The full Jenkins–Richman density over the Maxwellian, 1 + eps phi1 + eps^2 phi2 (App. C).
+fn jr_weight(eps: f64, c: (f64, f64)) -> f64 {
+    1.0 + eps * jr_phi(1, c.0, c.1) + eps * eps * jr_phi(2, c.0, c.1)
+}
+
+/// T_ij of eq. `tij` for the full JR density at alpha (no eps expansion of alpha or of the pair
+/// weight), by quadrature: centre of mass G (normal, variance 1/4 per component), relative
+/// velocity g in polar coordinates, the impact directions inside `collision_kernel`.
+fn t_by_quadrature(alpha: f64) -> [[f64; 4]; 4] {
+    let eps = (1.0 - alpha * alpha).sqrt();
+    let (gs, wgs) = gauss_normal(14, 0.25);
+    let (rs, wrs) = gauss_legendre(48, 0.0, 12.0);
+    let n_phi = 32;
+    let mut t = [[0.0; 4]; 4];
+    for (gx, wx) in gs.iter().zip(&wgs) {
+        for (gy, wy) in gs.iter().zip(&wgs) {
+            for (r, wr) in rs.iter().zip(&wrs) {
+                // M(c1) M(c2) d2c1 d2c2 = e^{-2 G^2} e^{-g^2/2} g dg dphi d2G / pi^2
+                let radial = wr * r * (-r * r / 2.0).exp() / std::f64::consts::PI.powi(2);
+                for m in 0..n_phi {
+                    let phi = 2.0 * std::f64::consts::PI * m as f64 / n_phi as f64;
+                    let g = (r * phi.cos(), r * phi.sin());
+                    let c1 = (gx + g.0 / 2.0, gy + g.1 / 2.0);
+                    let c2 = (gx - g.0 / 2.0, gy - g.1 / 2.0);
+                    let w =
+                        wx * wy * radial * (2.0 * std::f64::consts::PI / n_phi as f64) * jr_weight(eps, c1) * jr_weight(eps, c2);
+                    let k = collision_kernel(c1, c2, alpha);
+                    for i in 0..4 {
+                        for j in 0..4 {
+                            t[i][j] += w * k[i][j];
+                        }
+                    }
+                }
+            }
+        }
+    }
+    t
+}
+
+fn closed_form_at(alpha: f64) -> [[f64; 4]; 4] {
+    let (eps, t) = ((1.0 - alpha * alpha).sqrt(), t_closed_form());
+    std::array::from_fn(|i| std::array::from_fn(|j| t[0][i][j] + eps * t[1][i][j] + eps * eps * t[2][i][j]))
+}
+
+#[test]
+fn the_full_density_quadrature_approaches_the_closed_form_as_eps_cubed() {
+    // The closed form is T_ij to O(eps^2); the quadrature keeps every order of the JR density and
+    // of alpha. Their difference must shrink like eps^3 (8x from eps = 0.2 to eps = 0.1).
+    let diff = |eps: f64| {
+        let alpha = (1.0 - eps * eps).sqrt();
+        let (q, c) = (t_by_quadrature(alpha), closed_form_at(alpha));
+        (0..4).flat_map(|i| (0..4).map(move |j| (i, j))).map(|(i, j)| (q[i][j] - c[i][j]).abs()).fold(0.0, f64::max)
+    };
+    let (d1, d2) = (diff(0.2), diff(0.1));
+    assert!(d1 < 0.2 * 0.2 * 0.2 * 20.0 && d2 < d1, "differences {d1} {d2}");
+    let ratio = d1 / d2;
+    assert!((5.0..12.0).contains(&ratio), "eps^3 scaling: ratio {ratio} ({d1} / {d2})");
+}
+
+/// Velocities drawn from the full JR density by rejection from the Maxwellian (variance 1/2 per
+/// component); the density ratio is bounded by `bound` except on a set of weight ~1e-6.
+fn jr_velocities(eps: f64, n: usize, r: &mut Xoshiro256PlusPlus) -> Vec<(f64, f64)> {
+    let (normal, bound) = (Normal::new(0.0, 0.5f64.sqrt()).unwrap(), 6.0);
+    let mut out = Vec::with_capacity(n);
+    while out.len() < n {
+        let c = (normal.sample(r), normal.sample(r));
+        if r.random::<f64>() * bound < jr_weight(eps, c) {
+            out.push(c);
+        }
+    }
+    out
+}
+
+#[test]
+fn pair_estimator_on_jenkins_richman_velocities_gives_their_t_ij() {
+    let mut r = Xoshiro256PlusPlus::seed_from_u64(7);
+    for &alpha in &[0.95f64, 0.85] {
+        let eps = (1.0 - alpha * alpha).sqrt();
+        let (snapshots, n) = (10, 2000);
+        let pairs = neighbour_pairs(n, 6);
+        assert_eq!(pairs.len(), n * 6);
+        let est: Vec<[[f64; 4]; 4]> = (0..snapshots).map(|_| t_estimate(&jr_velocities(eps, n, &mut r), &pairs, alpha)).collect();
+        let want = t_by_quadrature(alpha);
+        let mut resolved = 0;
+        for i in 0..4 {
+            for j in 0..4 {
+                assert!(est.iter().all(|t| (t[i][j] - t[j][i]).abs() < 1e-12), "symmetric");
+                let xs: Vec<f64> = est.iter().map(|t| t[i][j]).collect();
+                let mean = xs.iter().sum::<f64>() / snapshots as f64;
+                let se = (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / ((snapshots - 1) * snapshots) as f64).sqrt();
+                if i == 0 && j == 0 {
+                    assert!(mean.abs() < 1e-12, "number is conserved pair by pair: {mean}");
+                    continue;
+                }
+                assert!(
+                    (mean - want[i][j]).abs() < 5.0 * se,
+                    "alpha {alpha} T_{}{}: {mean} +- {se} vs {}",
+                    i + 1,
+                    j + 1,
+                    want[i][j]
+                );
+                if want[i][j].abs() > 10.0 * se {
+                    resolved += 1;
+                }
+            }
+        }
+        // not vacuous: most entries are resolved, so a wrong kernel or sign would show
+        assert!(resolved >= 8, "alpha {alpha}: only {resolved} entries resolved");
+    }
+}
+
+#[test]
+fn fed_with_the_jenkins_richman_inputs_the_route_is_the_exact_route() {
+    let th = Theory::new();
+    for &alpha in &[0.6, 0.8, 0.95] {
+        let d = th.exact(alpha);
+        let inputs = MeasuredInputs {
+            t: std::array::from_fn(|i| std::array::from_fn(|j| d.t[i][j].re)),
+            moments: std::array::from_fn(|i| std::array::from_fn(|j| d.moments[i][j].re)),
+            pxy: d.steady.pxy.re,
+            pyy: d.steady.pyy.re,
+        };
+        let b = measured_b0(&th, alpha, &inputs).unwrap();
+        let p = th.prediction(Route::Exact, alpha).unwrap();
+        for (q, i, j) in [(Quantity::B22_0, 1, 1), (Quantity::B23_0, 1, 2), (Quantity::B34_0, 2, 3), (Quantity::B44_0, 3, 3)] {
+            let want = p.value(q, None, &Conditions::default()).unwrap();
+            assert!((b[i][j] - want).abs() < 1e-10, "alpha {alpha} {q:?}: {} vs {want}", b[i][j]);
+        }
+    }
+    assert!(measured_b0(&th, 1.0, &MeasuredInputs { t: [[0.0; 4]; 4], moments: [[0.0; 4]; 4], pxy: 0.0, pyy: 1.0 }).is_err());
+}
