@@ -94,8 +94,17 @@ fn hash_spec(h: &mut blake3::Hasher, spec: &RunSpec, base_seed: u64, engine_vers
 /// The run key: a readable prefix (itself a function of the hashed fields)
 /// and 16 hex digits of the blake3 hash.
 pub fn run_key(spec: &RunSpec, base_seed: u64, engine_version: u32) -> RunKey {
+    run_key_with_outputs(spec, base_seed, engine_version, false)
+}
+
+/// [`run_key`] of a run that also stores each trajectory's final velocities: a directory of its
+/// own, so a trajectory cached without them is never taken for one with them.
+pub fn run_key_with_outputs(spec: &RunSpec, base_seed: u64, engine_version: u32, final_velocities: bool) -> RunKey {
     let mut h = blake3::Hasher::new();
     hash_spec(&mut h, spec, base_seed, engine_version);
+    if final_velocities {
+        h.update(b"\0final_velocities\0");
+    }
     let hex = h.finalize().to_hex();
     let engine = match spec.engine {
         Engine::Edmd => "edmd",
@@ -198,6 +207,11 @@ pub fn run_dir(data: &Path, key: &RunKey) -> PathBuf {
 
 pub fn trajectory_path(dir: &Path, index: u64) -> PathBuf {
     dir.join(format!("traj-{index:05}.parquet"))
+}
+
+/// The final velocities of trajectory `index` (runs with `final_velocities`).
+pub fn velocities_path(dir: &Path, index: u64) -> PathBuf {
+    dir.join(format!("vel-{index:05}.parquet"))
 }
 
 /// Marker written when a trajectory failed in the engine (e.g. inelastic

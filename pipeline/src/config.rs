@@ -29,6 +29,11 @@
 //! max_lag_s = 20.0                    # optional: present => two-time run;
 //!                                     # longest lag, [sample_every_s, window/2]
 //! collision_rate_factor = 1.025       # dsmc only, (0, 10], default 1
+//! final_velocities = true             # dsmc only, default false: each trajectory
+//!                                     # also stores its last velocities, and the
+//!                                     # run's rows in a figure are the `measured`
+//!                                     # theory route (B_ij(0), C_ij) fed by them;
+//!                                     # no max_lag_s
 //!
 //! [runs.<name>.paper]                 # optional: any of the keys above
 //! [runs.<name>.quick]                 # (except paper/quick) overriding the

@@ -114,6 +114,10 @@ pub const CORRELATION_PARTS: [(&str, &str, &str); 6] = [
 ];
 
 /// Name of the diagnostic row written for every (source, alpha).
+/// The `source` of the `measured` theory route's rows (the label of the run with
+/// `final_velocities` in `figures/runs.toml`).
+pub const MEASURED_SOURCE: &str = "measured";
+
 pub const N_UNSTABLE: &str = "n_unstable";
 
 #[cfg(test)]

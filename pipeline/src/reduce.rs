@@ -18,13 +18,14 @@
 //!   collision-counted), see [`crate::config::TimeAxis`].
 
 pub mod checks;
+pub mod measured;
 
-use crate::cache::{self, TrajectoryState, trajectory_path};
+use crate::cache::{TrajectoryState, trajectory_path, trajectory_seed, velocities_path};
 use crate::config::{ReducedSpec, RunDef, TimeAxis};
 use crate::quantity::{N_UNSTABLE, ReducedQuantity};
 use crate::simulate::{Job, rate_enhancement};
 use crate::table::{ReducedRow, ReplicateRow, TableError};
-use crate::trajectory_io::read_trajectory;
+use crate::trajectory_io::{TrajectoryId, read_trajectory, read_velocities};
 use rayon::prelude::*;
 use serde::Serialize;
 use sim::SampleEvery;
@@ -129,6 +130,10 @@ pub struct JobReduction {
     /// usable trajectory `group` left out.
     #[serde(skip)]
     pub two_time_replicates: Vec<Vec<f64>>,
+    /// The `measured` theory route from the final velocities (runs with `final_velocities`):
+    /// (name, value, stderr), names [`measured::NAMES`].
+    #[serde(skip)]
+    pub measured: Vec<(String, f64, f64)>,
     /// Collision-rate enhancement chi (Enskog axis = chi * s).
     pub chi: f64,
     pub transient: TransientCheck,
@@ -141,6 +146,8 @@ struct Contribution {
     two: Option<Vec<f64>>,
     halves: Vec<f64>,
     modes: [f64; 3],
+    /// [`measured::snapshot_totals`] of the final velocities.
+    snapshot: Option<Vec<f64>>,
 }
 
 /// Reduces one (run, alpha). Trajectories are read in parallel but pooled
@@ -151,7 +158,7 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
     let mut failed = 0;
     let mut missing = 0;
     for i in 0..job.trajectories {
-        match cache::trajectory_state(&job.dir, i) {
+        match job.trajectory_state(i) {
             TrajectoryState::Done => done.push(i),
             TrajectoryState::Failed => failed += 1,
             TrajectoryState::Pending => missing += 1,
@@ -202,12 +209,20 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
                 }
                 None => None,
             };
+            let snapshot = if job.final_velocities {
+                let id = TrajectoryId { index, seed: trajectory_seed(job.base_seed, alpha, index) };
+                let v = read_velocities(&velocities_path(&job.dir, index), id)?;
+                Some(measured::snapshot_totals(&v, alpha))
+            } else {
+                None
+            };
             Ok(Contribution {
                 index,
                 one,
                 two,
                 halves: checks::half_window_totals(&tr.samples),
                 modes: checks::mode_means(&tr.samples),
+                snapshot,
             })
         })
         .collect::<Result<_, _>>()?;
@@ -286,6 +301,15 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
         None => (Vec::new(), Vec::new(), Vec::new()),
     };
 
+    let measured = if job.final_velocities {
+        let totals: Vec<Vec<f64>> = usable.iter().map(|c| c.snapshot.clone().expect("final velocities read")).collect();
+        let theory = theory::Theory::new();
+        let jk = stats::jackknife(&totals, None, &|t: &[f64]| measured::estimate(&theory, alpha, t)).map_err(jerr)?;
+        measured::NAMES.iter().zip(jk.value.iter().zip(&jk.stderr)).map(|(n, (&v, &e))| (n.to_string(), v, e)).collect()
+    } else {
+        Vec::new()
+    };
+
     let halves: Vec<Vec<f64>> = usable.iter().map(|c| c.halves.clone()).collect();
     let drift = stats::jackknife(&halves, None, &|t: &[f64]| vec![checks::relative_drift(t)]).map_err(jerr)?;
     let (d, e) = (drift.value[0], drift.stderr[0]);
@@ -318,6 +342,7 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
         two_time,
         s_grid,
         two_time_replicates,
+        measured,
         chi: rate_enhancement(run),
         transient,
     })
@@ -337,6 +362,21 @@ pub fn rows_for(spec: &ReducedSpec, r: &JobReduction) -> Vec<ReducedRow> {
     };
     let one = |name: &str| r.one_time.iter().find(|x| x.0 == name).map(|x| (x.1, x.2));
     let mut rows = Vec::new();
+    if !r.measured.is_empty() {
+        // a snapshot run contributes the `measured` route only: B_ij(0) where asked, and C_ij
+        let measured = |name: &str| r.measured.iter().find(|x| x.0 == name).map(|x| (x.1, x.2));
+        for name in spec.quantities.iter().filter(|q| matches!(q, ReducedQuantity::B0(..))).map(|q| q.name()) {
+            let (v, e) = measured(name).expect("measured::NAMES has every B_ij(0)");
+            rows.push(row(name, None, v, Some(e), n_traj));
+        }
+        for name in crate::quantity::CORRELATION_PARTS.iter().map(|c| c.0) {
+            let (v, e) = measured(name).expect("measured::NAMES has every C_ij");
+            rows.push(row(name, None, v, Some(e), n_traj));
+        }
+        rows.push(row(N_UNSTABLE, None, r.unstable.len() as f64, None, (r.present) as i64));
+        rows.push(row(N_FAILED, None, r.failed as f64, None, r.planned as i64));
+        return rows;
+    }
     let always = ["T_s", "v_s", "Pxy_s", "Pyy_s", crate::quantity::COLLISION_RATE];
     for name in always.into_iter().chain(crate::quantity::CORRELATION_PARTS.iter().map(|c| c.0)) {
         if let Some((v, e)) = one(name) {

@@ -18,10 +18,11 @@
 //! enough is measured by `reduce` (first versus second half of the window).
 
 use crate::cache::{
-    self, CacheError, Manifest, ManifestInfo, RunKey, Shard, TrajectoryState, run_dir, run_key, trajectory_path, trajectory_seed,
+    self, CacheError, Manifest, ManifestInfo, RunKey, Shard, TrajectoryState, run_dir, run_key_with_outputs, trajectory_path,
+    trajectory_seed, velocities_path,
 };
 use crate::config::RunDef;
-use crate::trajectory_io::{TrajectoryId, write_trajectory};
+use crate::trajectory_io::{TrajectoryId, write_trajectory, write_velocities};
 use crate::units::{BOLTZMANN_COLLISIONS_PER_S, enskog_chi_disks, packing_fraction, time_from_s};
 use rayon::prelude::*;
 use sim::{Engine, RunSpec, SampleEvery, SystemParams};
@@ -73,6 +74,21 @@ pub struct Job {
     pub dir: PathBuf,
     pub trajectories: u64,
     pub manifest: Manifest,
+    /// Each trajectory also stores its final velocities ([`cache::velocities_path`]).
+    pub final_velocities: bool,
+}
+
+impl Job {
+    /// The cache state of trajectory `index`; with `final_velocities`, a trajectory whose
+    /// velocities are missing is pending (rerun: the run is deterministic).
+    pub fn trajectory_state(&self, index: u64) -> TrajectoryState {
+        match cache::trajectory_state(&self.dir, index) {
+            TrajectoryState::Done if self.final_velocities && !velocities_path(&self.dir, index).is_file() => {
+                TrajectoryState::Pending
+            }
+            state => state,
+        }
+    }
 }
 
 /// The collision-rate enhancement over the Boltzmann equation.
@@ -116,7 +132,7 @@ pub fn job_for(run: &RunDef, alpha: f64, data: &Path) -> Result<Job, SimulateErr
         },
     };
     spec.validate().map_err(|source| SimulateError::Spec { run: run.name.clone(), alpha, source })?;
-    let key = run_key(&spec, run.base_seed, spec.engine.version());
+    let key = run_key_with_outputs(&spec, run.base_seed, spec.engine.version(), run.final_velocities);
     let manifest = Manifest {
         key: key.clone(),
         engine_version: spec.engine.version(),
@@ -142,6 +158,7 @@ pub fn job_for(run: &RunDef, alpha: f64, data: &Path) -> Result<Job, SimulateErr
         key,
         trajectories: run.trajectories as u64,
         manifest,
+        final_velocities: run.final_velocities,
     })
 }
 
@@ -184,7 +201,7 @@ pub fn pending_tasks(jobs: &[Job], shard: Shard) -> (Vec<Task>, CacheSummary) {
                 sum.other_shards += 1;
                 continue;
             }
-            match cache::trajectory_state(&job.dir, index) {
+            match job.trajectory_state(index) {
                 TrajectoryState::Done => sum.done += 1,
                 TrajectoryState::Failed => sum.failed += 1,
                 TrajectoryState::Pending => {
@@ -243,12 +260,22 @@ pub fn execute(jobs: &[Job], tasks: &[Task], progress: &dyn Progress) -> Result<
             let prev = last.swap(done, Ordering::Relaxed);
             progress.collisions(done.saturating_sub(prev));
         };
-        match sim::run_trajectory(&job.spec, t.seed, &cb) {
-            Ok(tr) => {
+        let id = TrajectoryId { index: t.index, seed: t.seed };
+        let result = if job.final_velocities {
+            sim::dsmc::run_with_final_velocities(&job.spec, t.seed, &cb).map(|(tr, v)| (tr, Some(v)))
+        } else {
+            sim::run_trajectory(&job.spec, t.seed, &cb).map(|tr| (tr, None))
+        };
+        match result {
+            Ok((tr, velocities)) => {
+                // the velocities first: the trajectory file marks the task done
+                if let Some(v) = velocities {
+                    write_velocities(&velocities_path(&job.dir, t.index), &v, id)?;
+                }
                 let total = tr.stats.collisions;
                 progress.collisions(total.saturating_sub(last.load(Ordering::Relaxed)));
                 collisions.fetch_add(total, Ordering::Relaxed);
-                write_trajectory(&trajectory_path(&job.dir, t.index), &tr, TrajectoryId { index: t.index, seed: t.seed })?;
+                write_trajectory(&trajectory_path(&job.dir, t.index), &tr, id)?;
                 written.fetch_add(1, Ordering::Relaxed);
             }
             Err(e) => {
@@ -289,6 +316,7 @@ mod tests {
             sample_every_s: 0.5,
             max_lag_s: None,
             collision_rate_factor: 1.0,
+            final_velocities: false,
         }
     }
 
@@ -324,6 +352,10 @@ mod tests {
             |r| r.measure_collisions_per_particle = 100.0,
             |r| r.sample_every_s = 0.25,
             |r| r.engine = Engine::Dsmc,
+            |r| {
+                r.engine = Engine::Dsmc;
+                r.final_velocities = true;
+            },
         ] {
             let mut r = base.clone();
             edit(&mut r);

@@ -1,7 +1,9 @@
 //! One trajectory's time series as a parquet file: columns `time`,
 //! `collisions`, the 11 moment sums ([`sim::MomentSums::NAMES`]), the 3
 //! virial components and the 3 homogeneity modes; the trajectory's totals
-//! ([`sim::TrajectoryStats`]), its index and seed as file metadata.
+//! ([`sim::TrajectoryStats`]), its index and seed as file metadata. A run with
+//! `final_velocities` also stores each trajectory's last velocities (columns `vx`, `vy`), with
+//! the same identity and a blake3 checksum of the numbers, verified on reading.
 
 use crate::atomic::write_bytes_atomic;
 use crate::table::{TableError, parquet_bytes};
@@ -60,22 +62,28 @@ pub fn write_trajectory(path: &Path, tr: &Trajectory, id: TrajectoryId) -> Resul
     write_bytes_atomic(path, &bytes).map_err(|source| TableError::Io { path: path.to_path_buf(), source })
 }
 
-/// Reads a trajectory written by [`write_trajectory`].
-pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajectoryId), TableError> {
-    let perr = |source| TableError::Polars { path: path.to_path_buf(), source };
-    let schema_err =
-        |column: &str, message: String| TableError::Schema { path: path.to_path_buf(), column: column.to_string(), message };
+/// A parquet reader on `path` and the file's key-value metadata.
+fn open_with_metadata(path: &Path) -> Result<(ParquetReader<std::fs::File>, Vec<(String, String)>), TableError> {
     let f = std::fs::File::open(path).map_err(|source| TableError::Io { path: path.to_path_buf(), source })?;
     let mut reader = ParquetReader::new(f);
-    let kv: Vec<(String, String)> = reader
+    let kv = reader
         .get_metadata()
-        .map_err(perr)?
+        .map_err(|source| TableError::Polars { path: path.to_path_buf(), source })?
         .key_value_metadata()
         .clone()
         .unwrap_or_default()
         .into_iter()
         .filter_map(|kv| kv.value.map(|v| (kv.key, v)))
         .collect();
+    Ok((reader, kv))
+}
+
+/// Reads a trajectory written by [`write_trajectory`].
+pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajectoryId), TableError> {
+    let perr = |source| TableError::Polars { path: path.to_path_buf(), source };
+    let schema_err =
+        |column: &str, message: String| TableError::Schema { path: path.to_path_buf(), column: column.to_string(), message };
+    let (reader, kv) = open_with_metadata(path)?;
     let get = |k: &str| kv.iter().find(|(key, _)| key == k).map(|(_, v)| v.clone());
     let stats: TrajectoryStats = toml::from_str(&get(META_STATS).ok_or_else(|| schema_err(META_STATS, "missing".into()))?)
         .map_err(|e| schema_err(META_STATS, e.to_string()))?;
@@ -124,9 +132,107 @@ pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajectoryId), TableE
     Ok((Trajectory { samples, stats }, id))
 }
 
+const META_CHECKSUM: &str = "usf.velocities_blake3";
+
+fn velocities_checksum(v: &[[f64; 2]]) -> String {
+    let mut h = blake3::Hasher::new();
+    for x in v {
+        h.update(&x[0].to_le_bytes());
+        h.update(&x[1].to_le_bytes());
+    }
+    h.finalize().to_hex().to_string()
+}
+
+/// Writes a trajectory's final peculiar velocities atomically to `path`.
+pub fn write_velocities(path: &Path, v: &[[f64; 2]], id: TrajectoryId) -> Result<(), TableError> {
+    let perr = |source| TableError::Polars { path: path.to_path_buf(), source };
+    let cols = vec![
+        Column::new("vx".into(), v.iter().map(|x| x[0]).collect::<Vec<_>>()),
+        Column::new("vy".into(), v.iter().map(|x| x[1]).collect::<Vec<_>>()),
+    ];
+    let mut df = DataFrame::new(v.len(), cols).map_err(perr)?;
+    let meta = vec![
+        (META_INDEX.to_string(), id.index.to_string()),
+        (META_SEED.to_string(), id.seed.to_string()),
+        (META_CHECKSUM.to_string(), velocities_checksum(v)),
+    ];
+    let bytes = parquet_bytes(&mut df, &meta).map_err(perr)?;
+    write_bytes_atomic(path, &bytes).map_err(|source| TableError::Io { path: path.to_path_buf(), source })
+}
+
+/// Reads velocities written by [`write_velocities`], refusing a file whose identity is not
+/// `expected` or whose numbers do not match their checksum.
+pub fn read_velocities(path: &Path, expected: TrajectoryId) -> Result<Vec<[f64; 2]>, TableError> {
+    let perr = |source| TableError::Polars { path: path.to_path_buf(), source };
+    let schema_err =
+        |column: &str, message: String| TableError::Schema { path: path.to_path_buf(), column: column.to_string(), message };
+    let (reader, kv) = open_with_metadata(path)?;
+    let get =
+        |k: &str| kv.iter().find(|(key, _)| key == k).map(|(_, v)| v.clone()).ok_or_else(|| schema_err(k, "missing".into()));
+    for (k, want) in [(META_INDEX, expected.index), (META_SEED, expected.seed)] {
+        let got = get(k)?;
+        if got != want.to_string() {
+            return Err(schema_err(
+                k,
+                format!("{got}, but this file should hold trajectory {} (seed {})", expected.index, expected.seed),
+            ));
+        }
+    }
+    let checksum = get(META_CHECKSUM)?;
+    let df = reader.finish().map_err(perr)?;
+    let col = |name: &str| -> Result<Vec<f64>, TableError> {
+        let ca = df.column(name).map_err(perr)?.f64().map_err(perr)?.clone();
+        if ca.null_count() > 0 {
+            return Err(schema_err(name, "contains nulls".into()));
+        }
+        Ok(ca.into_no_null_iter().collect())
+    };
+    let v: Vec<[f64; 2]> = col("vx")?.into_iter().zip(col("vy")?).map(|(x, y)| [x, y]).collect();
+    if velocities_checksum(&v) != checksum {
+        return Err(schema_err(
+            META_CHECKSUM,
+            "the velocities do not match their checksum (corrupt file: delete it and rerun simulate)".into(),
+        ));
+    }
+    Ok(v)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn velocities_round_trip_and_refuse_foreign_or_corrupt_files() {
+        let d = std::env::temp_dir().join(format!("usf-vel-{}", std::process::id()));
+        let p = d.join("vel-00003.parquet");
+        let v: Vec<[f64; 2]> = (0..50).map(|i| [0.1 * i as f64 - 2.0, (i as f64).sin()]).collect();
+        let id = TrajectoryId { index: 3, seed: 99 };
+        write_velocities(&p, &v, id).unwrap();
+        assert_eq!(read_velocities(&p, id).unwrap(), v);
+        let other = read_velocities(&p, TrajectoryId { index: 4, seed: 99 }).unwrap_err().to_string();
+        assert!(other.contains("trajectory 4"), "{other}");
+        assert!(read_velocities(&p, TrajectoryId { index: 3, seed: 98 }).is_err());
+        // the same file with one number changed: same identity, wrong checksum
+        let mut w = v.clone();
+        w[10][1] += 1e-9;
+        let meta = vec![
+            (META_INDEX.to_string(), "3".to_string()),
+            (META_SEED.to_string(), "99".to_string()),
+            (META_CHECKSUM.to_string(), velocities_checksum(&v)),
+        ];
+        let mut df = DataFrame::new(
+            w.len(),
+            vec![
+                Column::new("vx".into(), w.iter().map(|x| x[0]).collect::<Vec<_>>()),
+                Column::new("vy".into(), w.iter().map(|x| x[1]).collect::<Vec<_>>()),
+            ],
+        )
+        .unwrap();
+        std::fs::write(&p, parquet_bytes(&mut df, &meta).unwrap()).unwrap();
+        let e = read_velocities(&p, id).unwrap_err().to_string();
+        assert!(e.contains("checksum"), "{e}");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
 
     fn fake(n: usize) -> Trajectory {
         let samples = (0..n)

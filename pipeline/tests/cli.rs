@@ -100,6 +100,19 @@ fn predict_rejects_bad_input_and_writes_nothing() {
 }
 
 #[test]
+fn a_user_error_prints_once_without_a_backtrace_whatever_rust_backtrace_says() {
+    let d = Scratch::new("backtrace");
+    for bt in ["0", "1", "full"] {
+        let out =
+            Command::new(PREDICT).args(["--alpha", "0.5,1.5"]).env("RUST_BACKTRACE", bt).current_dir(&d.0).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "RUST_BACKTRACE={bt}: {err}");
+        assert_eq!(err.matches("--alpha[1]").count(), 1, "RUST_BACKTRACE={bt}: the message once: {err}");
+        assert!(!err.contains("backtrace") && !err.contains("main.rs") && !err.contains(" at "), "RUST_BACKTRACE={bt}: {err}");
+    }
+}
+
+#[test]
 fn predict_config_writes_csv_and_parquet() {
     let d = Scratch::new("config");
     let cfg = d.path("curves.toml");

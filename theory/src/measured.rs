@@ -34,6 +34,23 @@ pub struct MeasuredInputs {
 /// K_ij(c1, c2) = ∫dσ Θ(σ·g)(σ·g)[b_i(c1') b_j(c2') − b_i(c1) b_j(c2)], g = c1 − c2, with the
 /// post-collisional velocities of eq. `collisionRule`; T_ij is its mean over χ(c1)χ(c2).
 pub fn collision_kernel(c1: (f64, f64), c2: (f64, f64), alpha: f64) -> [[f64; 4]; 4] {
+    kernel_on(&AngleRule::new(), c1, c2, alpha)
+}
+
+/// The Gauss–Legendre rule over the impact angles, computed once per estimate.
+struct AngleRule {
+    nodes: Vec<f64>,
+    weights: Vec<f64>,
+}
+
+impl AngleRule {
+    fn new() -> AngleRule {
+        let (nodes, weights) = gauss_legendre(ANGLE_NODES, -std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2);
+        AngleRule { nodes, weights }
+    }
+}
+
+fn kernel_on(rule: &AngleRule, c1: (f64, f64), c2: (f64, f64), alpha: f64) -> [[f64; 4]; 4] {
     let g = (c1.0 - c2.0, c1.1 - c2.1);
     let gn = (g.0 * g.0 + g.1 * g.1).sqrt();
     let mut k = [[0.0; 4]; 4];
@@ -41,9 +58,9 @@ pub fn collision_kernel(c1: (f64, f64), c2: (f64, f64), alpha: f64) -> [[f64; 4]
         return k;
     }
     let phi = g.1.atan2(g.0);
-    let (us, ws) = gauss_legendre(ANGLE_NODES, -std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2);
+    let (us, ws) = (&rule.nodes, &rule.weights);
     let before: [[f64; 4]; 4] = std::array::from_fn(|i| std::array::from_fn(|j| b_fn(i, c1.0, c1.1) * b_fn(j, c2.0, c2.1)));
-    for (u, w) in us.iter().zip(&ws) {
+    for (u, w) in us.iter().zip(ws) {
         let s = ((phi + u).cos(), (phi + u).sin());
         let sg = gn * u.cos();
         let (p1, p2) = collide(c1, c2, s, alpha);
@@ -61,10 +78,11 @@ pub fn collision_kernel(c1: (f64, f64), c2: (f64, f64), alpha: f64) -> [[f64; 4]
 /// state, units of v_s): the mean of K_ij over the given pairs of distinct particles, each pair
 /// taken in both roles (c1, c2) and (c2, c1), so that the estimate is symmetric like T_ij itself.
 pub fn t_estimate(velocities: &[(f64, f64)], pairs: &[(usize, usize)], alpha: f64) -> [[f64; 4]; 4] {
+    let rule = AngleRule::new();
     let mut t = [[0.0; 4]; 4];
     for &(a, b) in pairs {
         let (kab, kba) =
-            (collision_kernel(velocities[a], velocities[b], alpha), collision_kernel(velocities[b], velocities[a], alpha));
+            (kernel_on(&rule, velocities[a], velocities[b], alpha), kernel_on(&rule, velocities[b], velocities[a], alpha));
         for i in 0..4 {
             for j in 0..4 {
                 t[i][j] += 0.5 * (kab[i][j] + kba[i][j]);

@@ -71,7 +71,11 @@ struct Group {
     cpu: f64,
 }
 
-fn main() -> Result<()> {
+fn main() -> std::process::ExitCode {
+    pipeline::cli::run_main(run)
+}
+
+fn run() -> Result<()> {
     sim::sigpipe::restore_default();
     let args = Args::parse();
     if let Some(n) = args.threads {

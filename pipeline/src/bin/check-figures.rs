@@ -65,7 +65,11 @@ fn read(path: &Path) -> Result<String> {
     std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))
 }
 
-fn main() -> Result<()> {
+fn main() -> std::process::ExitCode {
+    pipeline::cli::run_main(run)
+}
+
+fn run() -> Result<()> {
     sim::sigpipe::restore_default();
     let args = Args::parse();
     let mut configs = plot::figure_configs(&args.figures_dir)?;

@@ -64,7 +64,11 @@ fn check(page: &std::path::Path) -> Result<()> {
     }
 }
 
-fn main() -> Result<()> {
+fn main() -> std::process::ExitCode {
+    pipeline::cli::run_main(run)
+}
+
+fn run() -> Result<()> {
     sim::sigpipe::restore_default();
     let a = Args::parse();
     if let Some(p) = &a.check {

@@ -42,7 +42,11 @@ struct Args {
     no_png: bool,
 }
 
-fn main() -> Result<()> {
+fn main() -> std::process::ExitCode {
+    pipeline::cli::run_main(run)
+}
+
+fn run() -> Result<()> {
     sim::sigpipe::restore_default();
     let args = Args::parse();
     let mut figs: Vec<(String, PathBuf, PlotSpec)> = Vec::new();

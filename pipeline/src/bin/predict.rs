@@ -57,7 +57,11 @@ struct Args {
     shear_rate: Option<f64>,
 }
 
-fn main() -> Result<()> {
+fn main() -> std::process::ExitCode {
+    pipeline::cli::run_main(run)
+}
+
+fn run() -> Result<()> {
     sim::sigpipe::restore_default();
     let args = Args::parse();
     let _profile_does_not_matter = args.profile;

@@ -42,7 +42,11 @@ struct Meta<'a> {
     jobs: Vec<&'a JobReduction>,
 }
 
-fn main() -> Result<()> {
+fn main() -> std::process::ExitCode {
+    pipeline::cli::run_main(run)
+}
+
+fn run() -> Result<()> {
     sim::sigpipe::restore_default();
     let args = Args::parse();
     init_threads(args.threads)?;

@@ -5,7 +5,11 @@ use anyhow::{Context, Result};
 use pipeline::trajectory_io::{read_trajectory, trajectory_frame};
 use std::io::Write;
 
-fn main() -> Result<()> {
+fn main() -> std::process::ExitCode {
+    pipeline::cli::run_main(run)
+}
+
+fn run() -> Result<()> {
     sim::sigpipe::restore_default();
     let path = std::env::args_os().nth(1).context("usage: traj-dump FILE.parquet")?;
     let (tr, id) = read_trajectory(path.as_ref())?;

@@ -27,6 +27,7 @@ pub struct RawRun {
     pub sample_every_s: Option<f64>,
     pub max_lag_s: Option<f64>,
     pub collision_rate_factor: Option<f64>,
+    pub final_velocities: Option<bool>,
     pub paper: Option<Box<RawRun>>,
     pub quick: Option<Box<RawRun>>,
 }
@@ -58,6 +59,9 @@ pub struct RunDef {
     /// Present only for runs that feed two-time figures.
     pub max_lag_s: Option<f64>,
     pub collision_rate_factor: f64,
+    /// DSMC only: each trajectory also stores its final velocities, and `reduce` turns them
+    /// into the `measured` theory route (the only rows the run contributes to a figure).
+    pub final_velocities: bool,
 }
 
 impl RunDef {
@@ -239,11 +243,30 @@ impl RunsFile {
                 return Err(ConfigError::invalid(file, kc, f, "absent for engine = \"edmd\" (MD has its own collision rate)"));
             }
         };
+        let (final_velocities, kf) = pick!(final_velocities);
+        let final_velocities = match (engine, final_velocities) {
+            (Engine::Edmd, Some(true)) => {
+                return Err(ConfigError::invalid(file, kf, true, "false or absent for engine = \"edmd\" (dsmc only)"));
+            }
+            (_, f) => f.unwrap_or(false),
+        };
         let (source, ks) = pick!(source);
-        let source = source.unwrap_or_else(|| match engine {
-            Engine::Edmd => "md".to_string(),
-            Engine::Dsmc => "dsmc".to_string(),
+        let source = source.unwrap_or_else(|| match (engine, final_velocities) {
+            (_, true) => crate::quantity::MEASURED_SOURCE.to_string(),
+            (Engine::Edmd, _) => "md".to_string(),
+            (Engine::Dsmc, _) => "dsmc".to_string(),
         });
+        if final_velocities && source != crate::quantity::MEASURED_SOURCE {
+            return Err(ConfigError::invalid(
+                file,
+                ks,
+                format!("{source:?}"),
+                format!(
+                    "\"{}\" or absent when final_velocities = true (the report reads the route by it)",
+                    crate::quantity::MEASURED_SOURCE
+                ),
+            ));
+        }
         check_name(file, &ks, &source)?;
         let (sample_every_s, k) = required!(sample_every_s, "a number > 0");
         let (max_lag_s, kl) = pick!(max_lag_s);
@@ -263,6 +286,7 @@ impl RunsFile {
             sample_every_s,
             max_lag_s: None,
             collision_rate_factor,
+            final_velocities,
         };
         let window = run.measure_window_s();
         if !(sample_every_s > 0.0 && sample_every_s <= window / 10.0) {
@@ -275,6 +299,14 @@ impl RunsFile {
                      about {window:.3} s units)",
                     window / 10.0
                 ),
+            ));
+        }
+        if let (true, Some(lag)) = (final_velocities, max_lag_s) {
+            return Err(ConfigError::invalid(
+                file,
+                kl,
+                lag,
+                "absent when final_velocities = true (a snapshot run is one-time only)",
             ));
         }
         if let Some(lag) = max_lag_s {

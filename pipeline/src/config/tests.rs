@@ -206,6 +206,23 @@ fn rate_factor_is_dsmc_only() {
 }
 
 #[test]
+fn final_velocities_are_dsmc_one_time_runs_of_the_measured_source() {
+    let runs = RUNS.replace("engine = \"edmd\"", "engine = \"edmd\"\nfinal_velocities = true");
+    assert_err(load_with(&runs, FIG).1, "runs.toml", "runs.scan.final_velocities", "dsmc only");
+    let runs = RUNS.replace("collision_rate_factor = 1.025", "collision_rate_factor = 1.025\nfinal_velocities = true");
+    assert_err(load_with(&runs, FIG).1, "runs.toml", "runs.tt.max_lag_s", "final_velocities");
+    let one_time = RUNS.replace("max_lag_s = 20\n", "final_velocities = true\nsource = \"dsmc\"\n");
+    assert_err(load_with(&one_time, FIG).1, "runs.toml", "runs.tt.source", "\"measured\"");
+    let ok = RUNS.replace("max_lag_s = 20\n", "final_velocities = true\n");
+    let (d, r) = load_with(&ok, FIG);
+    r.expect("a one-time dsmc run with final velocities loads");
+    let file = RunsFile::load(&d.0.join("runs.toml")).unwrap();
+    let tt = file.resolve("tt", Profile::Quick).unwrap();
+    assert!(tt.final_velocities);
+    assert_eq!(tt.source, crate::quantity::MEASURED_SOURCE);
+}
+
+#[test]
 fn figure_names_a_missing_run() {
     let fig = FIG.replace("runs = [\"scan\"]", "runs = [\"scan\", \"nope\"]");
     let (_d, r) = load_with(RUNS, &fig);
@@ -304,7 +321,7 @@ fn the_repository_configs_are_valid() {
     for p in Profile::ALL {
         let all: Vec<_> = f.figures.iter().collect();
         let runs = f.runs_for(&all, p).unwrap();
-        assert_eq!(runs.len(), 3, "alpha_scan, alpha_scan_dsmc and two_time, each once");
+        assert_eq!(runs.len(), 4, "alpha_scan, alpha_scan_dsmc, measured_dsmc and two_time, each once");
     }
     let paper = f.runs.resolve("alpha_scan", Profile::Paper).unwrap();
     assert_eq!((paper.n_particles, paper.trajectories, paper.density, paper.shear_rate), (2000, 300, 0.02, 6.32e-3));
@@ -322,6 +339,15 @@ fn the_repository_configs_are_valid() {
     let dsmc = f.runs.resolve("alpha_scan_dsmc", Profile::Paper).unwrap();
     assert_eq!(dsmc.alpha, md, "the DSMC series of Figs. 1-4 covers the MD alphas");
     for fig in &f.figures[..4] {
-        assert_eq!(fig.runs, ["alpha_scan", "two_time", "alpha_scan_dsmc"], "{}", fig.name);
+        let measured = fig.name != "fig3";
+        let want: &[&str] = if measured {
+            &["alpha_scan", "two_time", "alpha_scan_dsmc", "measured_dsmc"]
+        } else {
+            &["alpha_scan", "two_time", "alpha_scan_dsmc"]
+        };
+        assert_eq!(fig.runs, want, "{}", fig.name);
     }
+    let measured = f.runs.resolve("measured_dsmc", Profile::Paper).unwrap();
+    assert!(measured.final_velocities && measured.engine == sim::Engine::Dsmc);
+    assert_eq!(measured.alpha, md, "the measured route at every MD alpha");
 }

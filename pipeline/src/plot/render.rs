@@ -369,7 +369,14 @@ fn draw_points<DB: DrawingBackend>(pen: &Pen<DB>, f: &Frame, s: &Series) -> Resu
     let st = &s.style;
     let (m, filled) = st.marker.unwrap_or((MarkerKind::Circle, true));
     let r = MARKER_R * st.size;
-    // Error bars first, so that the markers sit on top of them.
+    // A joining line (points with a line style, e.g. the `measured` route), then error bars, so
+    // that the markers sit on top of both.
+    if st.line.is_some() {
+        let mut pts: Vec<(f64, f64)> =
+            s.points.iter().map(|q| (q.x, q.y)).filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        draw_curve(pen, f, &pts, &Style { width: 0.8 * st.width, ..*st })?;
+    }
     for q in &s.points {
         let e = q.err.unwrap_or(0.0);
         if !(e > 0.0) || !f.sx.contains(q.x) {
@@ -405,7 +412,7 @@ fn draw_points<DB: DrawingBackend>(pen: &Pen<DB>, f: &Frame, s: &Series) -> Resu
 /// One legend sample: the lines of its series, then their markers with a short error bar.
 fn legend_sample<DB: DrawingBackend>(pen: &Pen<DB>, styles: &[Style], (x, y): (f64, f64), w: f64) -> Result<(), PlotError> {
     let mid = (x + w / 2.0, y);
-    for st in styles.iter().filter(|s| s.marker.is_none()) {
+    for st in styles.iter().filter(|s| s.marker.is_none() || s.line.is_some()) {
         let pattern: Vec<f64> = st.line.unwrap_or(LineKind::Solid).pattern().iter().map(|l| l * st.width).collect();
         for d in dashes(&[(x, y), (x + w, y)], &pattern) {
             pen.line(&d, st.color, st.width)?;

@@ -247,6 +247,10 @@ pub(super) fn points_series(fig: &FigureInputs, extra: &[String]) -> Vec<PointsS
     for panel in &fig.spec.panels {
         for s in &panel.series {
             let SeriesSpec::Points { quantity, source, alpha, .. } = s else { continue };
+            // the `measured` route's points are theory, read by the diagnosis, not scored against curves
+            if source == crate::quantity::MEASURED_SOURCE {
+                continue;
+            }
             if out.iter().any(|o| &o.quantity == quantity && &o.source == source && o.alpha == *alpha) {
                 continue;
             }

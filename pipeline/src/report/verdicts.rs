@@ -13,6 +13,7 @@ use super::render::{
 };
 use super::steady::md_reldiff_span;
 use super::{ReportError, names};
+use crate::quantity::MEASURED_SOURCE;
 use crate::table::ReducedRow;
 use stats::verdict::{Method, P_RESOLVED};
 
@@ -281,6 +282,17 @@ pub(super) fn conclusions_directive(ctx: &mut Ctx, d: &Directive) -> Result<Stri
     Ok(block(&format!("<ul class=\"conclusions\">{}</ul>", ctx.claims.join(""))))
 }
 
+/// A verdict cell of one source against another (the checker recomputes it from `a`).
+fn sources_cell(a: &[(&str, String)], sc: &Score) -> String {
+    format!(
+        "<td class=\"l\" data-kind=\"sources\"{}><span class=\"badge {v}\">{v}</span> {}, p = {}</td>",
+        attrs_html(a),
+        pct(sc.size),
+        text(&fmt_p(sc.significance.p_value)),
+        v = sc.verdict.name()
+    )
+}
+
 /// The z of one source against another at one α, tagged for the checker.
 fn zsrc_span(fig: &FigureInputs, a: &ReducedRow, b: &ReducedRow) -> String {
     let z = (a.value - b.value) / (a.stderr.unwrap_or(f64::NAN).powi(2) + b.stderr.unwrap_or(f64::NAN).powi(2)).sqrt();
@@ -304,8 +316,13 @@ fn detail_rows(fig: &FigureInputs, ps: &PointsSeries, reduced: &[ReducedRow], th
         v
     };
     let dsmc = rows("dsmc");
+    let measured = rows(MEASURED_SOURCE);
     for md in rows("md") {
         let Some(ds) = dsmc.iter().find(|r| same(r.alpha, md.alpha)) else { continue };
+        let measured_cells = match measured.iter().find(|r| same(r.alpha, md.alpha)) {
+            Some(me) => format!("{}<td>{}</td>", md_cells(fig, me), zsrc_span(fig, me, ds)),
+            None => "<td>—</td><td>—</td>".into(),
+        };
         let mut th_cells = String::new();
         for route in ["paper", "exact"] {
             let m = Model { th_q: ps.quantity.clone(), route: route.into(), label: route.into() };
@@ -321,7 +338,7 @@ fn detail_rows(fig: &FigureInputs, ps: &PointsSeries, reduced: &[ReducedRow], th
             };
         }
         out += &format!(
-            "<tr><th class=\"l\">{}</th><td class=\"l\">{}</td>{}{}<td>{}</td><td>{}</td>{th_cells}</tr>",
+            "<tr><th class=\"l\">{}</th><td class=\"l\">{}</td>{}{}<td>{}</td><td>{}</td>{th_cells}{measured_cells}</tr>",
             text(&names::quantity(&ps.quantity)),
             key_span("alpha", md.alpha, 2),
             md_cells(fig, md),
@@ -344,6 +361,8 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
     let mut seen: Vec<String> = Vec::new();
     // (quantity, MD against DSMC, paper route against DSMC)
     let mut reading: Vec<(String, compare::Verdict, Option<compare::Verdict>)> = Vec::new();
+    // (quantity, exact route against DSMC, measured route against DSMC)
+    let mut measured_reading: Vec<(String, Option<compare::Verdict>, Option<compare::Verdict>)> = Vec::new();
     for name in &d.args {
         let fig = ctx.fig(name, d)?;
         let (Some(theory), Some(reduced)) = (fig.theory.as_deref(), fig.reduced.as_deref()) else {
@@ -370,15 +389,29 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
                 ("points", sc.significance.points.to_string()),
                 ("size", repr(sc.size)),
             ];
-            let md_cell = format!(
-                "<td class=\"l\" data-kind=\"sources\"{}><span class=\"badge {v}\">{v}</span> {}, p = {}</td>",
-                attrs_html(&a),
-                pct(sc.size),
-                text(&fmt_p(sc.significance.p_value)),
-                v = sc.verdict.name()
-            );
+            let md_cell = sources_cell(&a, &sc);
+            // the `measured` route against DSMC: what the closure and the modes leave out
+            let cm = compare::compare_sources(reduced, &ps.quantity, MEASURED_SOURCE, "dsmc");
+            let (measured_cell, measured_verdict) = match cm.score(None, tol).map_err(ReportError::Input)? {
+                Some(scm) => {
+                    let am = vec![
+                        ("table", fig.reduced_path.display().to_string()),
+                        ("src", MEASURED_SOURCE.to_string()),
+                        ("ref", "dsmc".to_string()),
+                        ("q", ps.quantity.clone()),
+                        ("tol", repr(tol)),
+                        ("verdict", scm.verdict.name().to_string()),
+                        ("p", repr(scm.significance.p_value)),
+                        ("chi2", repr(scm.significance.chi2)),
+                        ("points", scm.significance.points.to_string()),
+                        ("size", repr(scm.size)),
+                    ];
+                    (sources_cell(&am, &scm), Some(scm.verdict))
+                }
+                None => ("<td>—</td>".to_string(), None),
+            };
             let mut th_cells = String::new();
-            let mut paper_verdict = None;
+            let (mut paper_verdict, mut exact_verdict) = (None, None);
             for route in ["paper", "exact"] {
                 let m = ps.models.iter().find(|m| m.route == route && m.th_q == ps.quantity);
                 th_cells += &match m {
@@ -389,6 +422,8 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
                             Some(sc) => {
                                 if route == "paper" {
                                     paper_verdict = Some(sc.verdict);
+                                } else {
+                                    exact_verdict = Some(sc.verdict);
                                 }
                                 format!(
                                     "<td class=\"l\" data-kind=\"verdict\"{}><span class=\"badge {v}\">{v}</span> {}, p = {}</td>",
@@ -405,11 +440,12 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
                 };
             }
             rows += &format!(
-                "<tr><th class=\"l\">{} (Fig. {})</th>{md_cell}{th_cells}</tr>",
+                "<tr><th class=\"l\">{} (Fig. {})</th>{md_cell}{th_cells}{measured_cell}</tr>",
                 text(&names::quantity(&ps.quantity)),
                 names::figure_number(name)
             );
             reading.push((ps.quantity.clone(), sc.verdict, paper_verdict));
+            measured_reading.push((ps.quantity.clone(), exact_verdict, measured_verdict));
             detail += &detail_rows(fig, ps, reduced, theory);
         }
     }
@@ -436,17 +472,38 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
         list(&|r| r.2 == Some(Differs)),
         list(&shared),
     );
+    let mlist = |pred: &dyn Fn(&(String, Option<compare::Verdict>, Option<compare::Verdict>)) -> bool| {
+        let v: Vec<String> = measured_reading.iter().filter(|r| pred(r)).map(|r| text(&names::quantity(&r.0))).collect();
+        if v.is_empty() { "none".to_string() } else { v.join(", ") }
+    };
+    let summary = if measured_reading.iter().any(|r| r.2.is_some()) {
+        format!(
+            "{summary}<p class=\"reading\"><strong>The one-particle distribution or the closure (same table, by this rule:</strong> the \
+             <code>measured</code> route is the exact route's correlation system fed with the one-particle inputs of the DSMC itself; where the \
+             exact route differs from DSMC and the measured route does not, the gap is the Jenkins–Richman distribution's; where the \
+             measured route differs as well, the closure aprox2 or the Grad-model modes leave a resolved gap<strong>).</strong> \
+             The exact route differs from DSMC for {}. The gap is the one-particle distribution's for {}; the closure or the modes \
+             leave a resolved gap for {}.</p>",
+            mlist(&|r| r.1 == Some(Differs)),
+            mlist(&|r| r.1 == Some(Differs) && matches!(r.2, Some(Agrees | Close))),
+            mlist(&|r| r.2 == Some(Differs)),
+        )
+    } else {
+        summary
+    };
     Ok(block(&format!(
         "<table class=\"data diagnosis\" id=\"diagnosis\"><caption>The Boltzmann-level diagnosis. DSMC solves the Boltzmann equation \
          (no finite density, no spatial modes); MD − DSMC is what the Boltzmann description leaves out, theory − DSMC is \
          what the theory's approximations leave out. Each cell: the verdict over every α both series have (tolerance {}), \
          the largest relative deviation from DSMC, and the p-value (MD − DSMC: z with both error bars).</caption>\
          <thead><tr><th class=\"l\">quantity</th><th class=\"l\">MD against DSMC</th><th class=\"l\">theory (paper, O(ε²)) against DSMC</th>\
-         <th class=\"l\">theory (exact route) against DSMC</th></tr></thead><tbody>{rows}</tbody></table>{summary}\
+         <th class=\"l\">theory (exact route) against DSMC</th><th class=\"l\">theory fed by DSMC's χ (measured) against DSMC</th>\
+         </tr></thead><tbody>{rows}</tbody></table>{summary}\
          <details><summary>At every α: MD, DSMC and the theory, with MD − DSMC and theory − DSMC</summary>\
          <table class=\"data diagnosis-detail\"><caption>Per α and quantity. MD − DSMC: relative difference and z with both error \
          bars; theory: the value and z = (DSMC − theory)/stderr(DSMC).</caption><thead><tr><th class=\"l\">quantity</th><th class=\"l\">α</th>\
-         <th>MD</th><th>DSMC</th><th>MD/DSMC − 1</th><th>z (MD − DSMC)</th><th>paper</th><th>z (DSMC)</th><th>exact</th><th>z (DSMC)</th></tr></thead>\
+         <th>MD</th><th>DSMC</th><th>MD/DSMC − 1</th><th>z (MD − DSMC)</th><th>paper</th><th>z (DSMC)</th><th>exact</th><th>z (DSMC)</th>\
+         <th>measured</th><th>z (measured − DSMC)</th></tr></thead>\
          <tbody>{detail}</tbody></table></details>",
         pct(tol)
     )))

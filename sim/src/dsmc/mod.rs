@@ -71,16 +71,32 @@ const PROGRESS_EVERY: u64 = 1 << 16;
 
 /// Runs one DSMC trajectory. Same contract as [`crate::edmd::run`].
 pub fn run(spec: &RunSpec, seed: u64, progress: &(dyn Fn(u64) + Sync)) -> Result<Trajectory, SimError> {
+    run_built(spec, seed, progress, crate::wide::available()).map(|(tr, _)| tr)
+}
+
+/// [`run`], also returning the N peculiar velocities [V_x, V_y] at the end of the window (a
+/// snapshot of the steady state's one-particle distribution). The trajectory is the same bit for
+/// bit as [`run`]'s.
+pub fn run_with_final_velocities(
+    spec: &RunSpec,
+    seed: u64,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<(Trajectory, Vec<[f64; 2]>), SimError> {
     run_built(spec, seed, progress, crate::wide::available())
 }
 
 /// [`run`] on the portable build of the hot loop even where the AVX-512
 /// build could run (for comparisons: the trajectory is the same bit for bit).
 pub fn run_portable(spec: &RunSpec, seed: u64, progress: &(dyn Fn(u64) + Sync)) -> Result<Trajectory, SimError> {
-    run_built(spec, seed, progress, false)
+    run_built(spec, seed, progress, false).map(|(tr, _)| tr)
 }
 
-fn run_built(spec: &RunSpec, seed: u64, progress: &(dyn Fn(u64) + Sync), wide: bool) -> Result<Trajectory, SimError> {
+fn run_built(
+    spec: &RunSpec,
+    seed: u64,
+    progress: &(dyn Fn(u64) + Sync),
+    wide: bool,
+) -> Result<(Trajectory, Vec<[f64; 2]>), SimError> {
     spec.validate()?;
     if spec.system.n_particles > u32::MAX as usize {
         return Err(SimError::InvalidParameter {
@@ -96,7 +112,8 @@ fn run_built(spec: &RunSpec, seed: u64, progress: &(dyn Fn(u64) + Sync), wide: b
     let mut streams = Streams { clock: Xoshiro256PlusPlus::seed_from_u64(rng.next_u64()), pair: rng };
     gas.next_impact = impact_direction(2.0 * unit_f64(streams.pair.next_u64()) - 1.0);
     gas.wide = wide;
-    gas.run(spec, &mut streams, progress)
+    let tr = gas.run(spec, &mut streams, progress)?;
+    Ok((tr, gas.peculiar_velocities()))
 }
 
 /// Independent random streams, all derived from the trajectory's seed.
@@ -510,6 +527,12 @@ impl Gas {
     }
 
     /// Moment totals at the current time (the state is left as it is).
+    /// The peculiar velocities now: V_x = W_x - a tau V_y.
+    fn peculiar_velocities(&self) -> Vec<[f64; 2]> {
+        let at = self.shear * self.tau;
+        self.w.iter().map(|v| [v[0] - at * v[1], v[1]]).collect()
+    }
+
     fn sample(&self, collisions: u64, transient_end: u64, window_t0: f64) -> Sample {
         let at = self.shear * self.tau;
         let mut m = MomentSums::default();
