@@ -303,8 +303,7 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
 
     let measured = if job.final_velocities {
         let totals: Vec<Vec<f64>> = usable.iter().map(|c| c.snapshot.clone().expect("final velocities read")).collect();
-        let theory = theory::Theory::new();
-        let jk = stats::jackknife(&totals, None, &|t: &[f64]| measured::estimate(&theory, alpha, t)).map_err(jerr)?;
+        let jk = stats::jackknife(&totals, None, &|t: &[f64]| measured::estimate(alpha, t)).map_err(jerr)?;
         measured::NAMES.iter().zip(jk.value.iter().zip(&jk.stderr)).map(|(n, (&v, &e))| (n.to_string(), v, e)).collect()
     } else {
         Vec::new()

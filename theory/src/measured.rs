@@ -1,18 +1,21 @@
 //! The `measured` route: the correlation system of Sec. V (`ec:124`, solved as on the `exact`
 //! route) with its one-particle inputs taken from a simulated steady state instead of the
 //! Jenkins–Richman distribution: the collision integrals T_ij of eq. `tij`, estimated over pairs
-//! of sampled velocities ([`t_estimate`]), the moments ⟨b_i b_j|χ⟩ of eq. `defB`, and P_xy,s,
-//! P_yy,s in C_13 = −P_xy,s/2, C_14 = −P_yy,s/2. The modes (λ_k and the left eigenvectors ξ_k of
-//! the Grad model, eq. `barxiv3`) stay the theory's: what the route leaves is the closure
-//! `aprox2` and the mode structure, so it tells how much of a gap the one-particle distribution
-//! explains. Velocities are in units of v_s (c = V/v_s), times in units of s.
+//! of sampled velocities ([`t_estimate`]), the moments ⟨b_i b_j|χ⟩ of eq. `defB`, P_xy,s and
+//! P_yy,s in C_13 = −P_xy,s/2, C_14 = −P_yy,s/2, and the steady state the modes are linearised
+//! about ([`measured_steady`]: the cooling rate ζ_s = −T_12, the reduced shear rate from the
+//! energy balance, the measured pressure tensor). What stays the theory's is the Grad model
+//! itself (its collision frequency and β, eq. `eqy`) and the closure `aprox2`, so the route tells
+//! how much of a gap the one-particle distribution explains. Velocities are in units of v_s
+//! (c = V/v_s), times in units of s.
 
 use crate::TheoryError;
-use crate::api::Theory;
 use crate::collision::{b_fn, collide};
 use crate::correlations::solve_c;
 use crate::field::{C64, Mat4};
+use crate::modes::{eigenvalues, left_eigenvectors, q_matrix};
 use crate::quadrature::gauss_legendre;
+use crate::steady::{Steady, mode_matrix};
 
 /// Gauss–Legendre nodes over the half circle of impact directions: the integrand is a
 /// trigonometric polynomial of degree at most 5, integrated to round-off.
@@ -98,17 +101,42 @@ pub fn neighbour_pairs(n: usize, per_particle: usize) -> Vec<(usize, usize)> {
     (1..=per_particle.min(n.saturating_sub(1) / 2)).flat_map(|d| (0..n).map(move |k| (k, (k + d) % n))).collect()
 }
 
-/// B(0) of eq. `defB` on the `measured` route: C from `ec:124` with the exact-in-α modes of the
-/// Grad model and the measured T_ij, C_1j = (−1, −1, −P_xy/2, −P_yy/2), plus the measured moments.
-pub fn measured_b0(theory: &Theory, alpha: f64, inputs: &MeasuredInputs) -> Result<[[f64; 4]; 4], TheoryError> {
+/// The steady state of the Grad model (Sec. IV C) with the measured values in place of the
+/// model's: ζ_s = −T_12 (the collisional energy loss, eq. `tij` with b_1 = 1, b_2 = c²), P_xy,s
+/// and P_yy,s, and a_s = −ζ_s/P_xy,s from the energy balance (d = 2); z and β stay the model's.
+/// Fed with the Jenkins–Richman inputs it is the model's own steady state.
+pub fn measured_steady(alpha: f64, inputs: &MeasuredInputs) -> Steady<C64> {
+    let c = |x: f64| C64::new(x, 0.0);
+    let mut st = Steady::new(c(alpha), c((1.0 - alpha * alpha).sqrt()), 2);
+    let zeta = -inputs.t[0][1];
+    st.zeta = c(zeta);
+    st.pxy = c(inputs.pxy);
+    st.pyy = c(inputs.pyy);
+    st.a = c(-zeta / inputs.pxy);
+    st
+}
+
+/// B(0) of eq. `defB` on the `measured` route: C from `ec:124` with the measured T_ij,
+/// C_1j = (−1, −1, −P_xy/2, −P_yy/2) and the modes of M (eq. `eqy`) about [`measured_steady`],
+/// plus the measured moments.
+pub fn measured_b0(alpha: f64, inputs: &MeasuredInputs) -> Result<[[f64; 4]; 4], TheoryError> {
     if !(alpha > 0.0 && alpha < 1.0) {
         return Err(TheoryError::AlphaOutOfRange(alpha));
     }
-    let d = theory.exact(alpha);
+    let st = measured_steady(alpha, inputs);
+    if !(st.a.re.is_finite() && st.a.re > 0.0) {
+        return Err(TheoryError::Numerical(format!(
+            "measured route: no steady shear rate (zeta = {}, P_xy = {})",
+            st.zeta.re, inputs.pxy
+        )));
+    }
+    let m = mode_matrix(&st);
+    let lambda = eigenvalues(&m);
+    let q = q_matrix(&left_eigenvectors(&m, &lambda, &st.eps), 2);
     let c = |x: f64| C64::new(x, 0.0);
     let t: Mat4<C64> = std::array::from_fn(|i| std::array::from_fn(|j| c(inputs.t[i][j])));
     let c1 = [c(-1.0), c(-1.0), c(-0.5 * inputs.pxy), c(-0.5 * inputs.pyy)];
-    let cm = solve_c(&d.q, &d.lambda, &t, &c1);
+    let cm = solve_c(&q, &lambda, &t, &c1);
     let mut b = [[0.0; 4]; 4];
     for i in 0..4 {
         for j in 0..4 {

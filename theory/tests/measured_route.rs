@@ -188,12 +188,41 @@ fn fed_with_the_jenkins_richman_inputs_the_route_is_the_exact_route() {
             pxy: d.steady.pxy.re,
             pyy: d.steady.pyy.re,
         };
-        let b = measured_b0(&th, alpha, &inputs).unwrap();
+        let b = measured_b0(alpha, &inputs).unwrap();
         let p = th.prediction(Route::Exact, alpha).unwrap();
         for (q, i, j) in [(Quantity::B22_0, 1, 1), (Quantity::B23_0, 1, 2), (Quantity::B34_0, 2, 3), (Quantity::B44_0, 3, 3)] {
             let want = p.value(q, None, &Conditions::default()).unwrap();
             assert!((b[i][j] - want).abs() < 1e-10, "alpha {alpha} {q:?}: {} vs {want}", b[i][j]);
         }
     }
-    assert!(measured_b0(&th, 1.0, &MeasuredInputs { t: [[0.0; 4]; 4], moments: [[0.0; 4]; 4], pxy: 0.0, pyy: 1.0 }).is_err());
+    assert!(measured_b0(1.0, &MeasuredInputs { t: [[0.0; 4]; 4], moments: [[0.0; 4]; 4], pxy: 0.0, pyy: 1.0 }).is_err());
+}
+
+#[test]
+fn the_modes_follow_the_measured_steady_state() {
+    use theory::measured::measured_steady;
+    let th = Theory::new();
+    let alpha = 0.8;
+    let d = th.exact(alpha);
+    let mut inputs = MeasuredInputs {
+        t: std::array::from_fn(|i| std::array::from_fn(|j| d.t[i][j].re)),
+        moments: std::array::from_fn(|i| std::array::from_fn(|j| d.moments[i][j].re)),
+        pxy: d.steady.pxy.re,
+        pyy: d.steady.pyy.re,
+    };
+    // the JR inputs give the model's own steady state (T_12 = -zeta, a = -zeta/P_xy in d = 2)
+    let st = measured_steady(alpha, &inputs);
+    for (got, want, name) in
+        [(st.zeta.re, d.steady.zeta.re, "zeta"), (st.a.re, d.steady.a.re, "a_s"), (st.pxy.re, d.steady.pxy.re, "P_xy")]
+    {
+        assert!((got / want - 1.0).abs() < 1e-12, "{name}: {got} vs {want}");
+    }
+    // a 10 % larger measured cooling rate: 10 % larger zeta and a_s, and another B(0)
+    let b = measured_b0(alpha, &inputs).unwrap();
+    inputs.t[0][1] *= 1.1;
+    inputs.t[1][0] *= 1.1;
+    let st = measured_steady(alpha, &inputs);
+    assert!((st.zeta.re / d.steady.zeta.re - 1.1).abs() < 1e-12 && (st.a.re / d.steady.a.re - 1.1).abs() < 1e-12);
+    let b2 = measured_b0(alpha, &inputs).unwrap();
+    assert!((b2[1][1] - b[1][1]).abs() > 1e-3, "B22(0) does not respond to the steady state: {} {}", b[1][1], b2[1][1]);
 }

@@ -132,9 +132,10 @@ pub fn route_line(route: &str, quantity: &str) -> LineKind {
 pub fn points_style(quantity: &str, source: &str) -> Style {
     let (color, marker) = quantity_look(quantity);
     // Filled for molecular dynamics, open for any other simulation (e.g. DSMC); the `measured`
-    // theory route (fed by the DSMC's velocities) open and joined by a dash-dotted line.
-    let line = (source == crate::quantity::MEASURED_SOURCE).then_some(LineKind::Dashdot);
-    Style { color, line, marker: Some((marker, source == "md")), width: 1.2, size: 1.0 }
+    // theory route (fed by the DSMC's velocities) open, smaller and joined by a dash-dotted line.
+    let measured = source == crate::quantity::MEASURED_SOURCE;
+    let line = measured.then_some(LineKind::Dashdot);
+    Style { color, line, marker: Some((marker, source == "md")), width: 1.2, size: if measured { 0.7 } else { 1.0 } }
 }
 
 pub fn curve_style(quantity: &str, route: &str) -> Style {

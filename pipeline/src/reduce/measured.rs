@@ -4,7 +4,6 @@
 //! eq. `defB` from the correlation system. [`estimate`] is a function of summed totals, so the
 //! jackknife over trajectories gives its errors.
 
-use theory::Theory;
 use theory::collision::b_fn;
 use theory::measured::{MeasuredInputs, measured_b0, neighbour_pairs, t_estimate};
 
@@ -59,9 +58,9 @@ pub fn inputs(totals: &[f64]) -> MeasuredInputs {
 }
 
 /// B_ij(0) and C_ij ([`NAMES`]) of the `measured` route; NaN where the system has no solution.
-pub fn estimate(theory: &Theory, alpha: f64, totals: &[f64]) -> Vec<f64> {
+pub fn estimate(alpha: f64, totals: &[f64]) -> Vec<f64> {
     let inp = inputs(totals);
-    match measured_b0(theory, alpha, &inp) {
+    match measured_b0(alpha, &inp) {
         Ok(b) => PAIRS.iter().map(|&(i, j)| b[i][j]).chain(PAIRS.iter().map(|&(i, j)| b[i][j] - inp.moments[i][j])).collect(),
         Err(_) => vec![f64::NAN; NAMES.len()],
     }
@@ -74,13 +73,17 @@ mod tests {
     #[test]
     fn the_estimate_is_scale_free_and_sums_like_totals() {
         // velocities in any unit give the same route: c = V / v_s
-        let v: Vec<[f64; 2]> =
-            (0..300).map(|k| [((k * 37 % 101) as f64 / 50.0 - 1.0) * 1.3, ((k * 53 % 97) as f64 / 48.0 - 1.0)]).collect();
+        // a sheared cloud (P_xy < 0), so the measured steady state has a_s > 0
+        let v: Vec<[f64; 2]> = (0..300)
+            .map(|k| {
+                let vy = (k * 53 % 97) as f64 / 48.0 - 1.0;
+                [((k * 37 % 101) as f64 / 50.0 - 1.0) * 1.3 - 0.4 * vy, vy]
+            })
+            .collect();
         let w: Vec<[f64; 2]> = v.iter().map(|x| [3.0 * x[0], 3.0 * x[1]]).collect();
-        let th = Theory::new();
-        let (a, b) = (estimate(&th, 0.8, &snapshot_totals(&v, 0.8)), estimate(&th, 0.8, &snapshot_totals(&w, 0.8)));
+        let (a, b) = (estimate(0.8, &snapshot_totals(&v, 0.8)), estimate(0.8, &snapshot_totals(&w, 0.8)));
         for (x, y) in a.iter().zip(&b) {
-            assert!((x - y).abs() < 1e-9 * (1.0 + x.abs()), "{x} vs {y}");
+            assert!(x.is_finite() && (x - y).abs() < 1e-9 * (1.0 + x.abs()), "{x} vs {y}");
         }
         let inp = inputs(&snapshot_totals(&w, 0.8));
         assert!((inp.moments[1][0] - 1.0).abs() < 1e-12, "<c^2> = 1");

@@ -481,7 +481,7 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
             "{summary}<p class=\"reading\"><strong>The one-particle distribution or the closure (same table, by this rule:</strong> the \
              <code>measured</code> route is the exact route's correlation system fed with the one-particle inputs of the DSMC itself; where the \
              exact route differs from DSMC and the measured route does not, the gap is the Jenkins–Richman distribution's; where the \
-             measured route differs as well, the closure aprox2 or the Grad-model modes leave a resolved gap<strong>).</strong> \
+             measured route differs as well, the closure aprox2 or the Grad model's mode structure leave a resolved gap<strong>).</strong> \
              The exact route differs from DSMC for {}. The gap is the one-particle distribution's for {}; the closure or the modes \
              leave a resolved gap for {}.</p>",
             mlist(&|r| r.1 == Some(Differs)),
