@@ -114,9 +114,16 @@ fn report(r: &JobReduction) {
     let t = &r.transient;
     let one = |n: &str| r.one_time.iter().find(|x| x.0 == n).map(|x| (x.1, x.2)).unwrap_or((f64::NAN, f64::NAN));
     let (ts, ets) = one("T_s");
-    let (b22, eb22) = one("B22_0");
+    // a snapshot run's B22_0 is the `measured` route's, not the short window's
+    let (b22, eb22, which) = match r.measured.iter().find(|x| x.0 == "B22_0") {
+        Some(m) => (m.1, m.2, " (measured route)"),
+        None => {
+            let (v, e) = one("B22_0");
+            (v, e, "")
+        }
+    };
     eprintln!(
-        "reduce: {} alpha {:.4}: {} of {} trajectories used ({} unstable, {} failed, {} missing); T_s = {:.6} +- {:.1e}, B22_0 = {:.4} +- {:.4}",
+        "reduce: {} alpha {:.4}: {} of {} trajectories used ({} unstable, {} failed, {} missing); T_s = {:.6} +- {:.1e}, B22_0{which} = {:.4} +- {:.4}",
         r.run,
         r.alpha,
         r.used,
