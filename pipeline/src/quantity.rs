@@ -113,11 +113,11 @@ pub const CORRELATION_PARTS: [(&str, &str, &str); 6] = [
     ("C44", "B44_0", "cy4"),
 ];
 
-/// Name of the diagnostic row written for every (source, alpha).
 /// The `source` of the `measured` theory route's rows (the label of the run with
 /// `final_velocities` in `figures/runs.toml`).
 pub const MEASURED_SOURCE: &str = "measured";
 
+/// Name of the diagnostic row written for every (source, alpha).
 pub const N_UNSTABLE: &str = "n_unstable";
 
 #[cfg(test)]

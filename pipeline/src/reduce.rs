@@ -67,6 +67,11 @@ pub enum ReduceError {
         "run `{run}`, alpha = {alpha}: trajectory {index} has {samples} samples, fewer than the {needed} the longest lag needs"
     )]
     TooShort { run: String, alpha: f64, index: u64, samples: usize, needed: usize },
+    #[error(
+        "run `{run}`, alpha = {alpha}: the measured route has no solution for {quantity} (in the estimate or a jackknife \
+         replicate): the measured steady state is outside the Grad model's range"
+    )]
+    Measured { run: String, alpha: f64, quantity: String },
     #[error(transparent)]
     Table(#[from] TableError),
 }
@@ -303,8 +308,16 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
 
     let measured = if job.final_velocities {
         let totals: Vec<Vec<f64>> = usable.iter().map(|c| c.snapshot.clone().expect("final velocities read")).collect();
-        let jk = stats::jackknife(&totals, None, &|t: &[f64]| measured::estimate(alpha, t)).map_err(jerr)?;
-        measured::NAMES.iter().zip(jk.value.iter().zip(&jk.stderr)).map(|(n, (&v, &e))| (n.to_string(), v, e)).collect()
+        let n = run.n_particles as f64;
+        let shear_per_density = run.shear_rate / (run.density * (n - 1.0) / n);
+        let jk = stats::jackknife(&totals, None, &|t: &[f64]| measured::estimate(alpha, t, shear_per_density)).map_err(jerr)?;
+        let out: Vec<(String, f64, f64)> =
+            measured::NAMES.iter().zip(jk.value.iter().zip(&jk.stderr)).map(|(n, (&v, &e))| (n.to_string(), v, e)).collect();
+        // a failed solve (in the estimate or in a jackknife replicate) would drop an alpha silently
+        if let Some(bad) = out.iter().find(|x| !(x.1.is_finite() && x.2.is_finite())) {
+            return Err(ReduceError::Measured { run: name, alpha, quantity: bad.0.clone() });
+        }
+        out
     } else {
         Vec::new()
     };
@@ -368,8 +381,12 @@ pub fn rows_for(spec: &ReducedSpec, r: &JobReduction) -> Vec<ReducedRow> {
             let (v, e) = measured(name).expect("measured::NAMES has every B_ij(0)");
             rows.push(row(name, None, v, Some(e), n_traj));
         }
-        for name in crate::quantity::CORRELATION_PARTS.iter().map(|c| c.0) {
-            let (v, e) = measured(name).expect("measured::NAMES has every C_ij");
+        for name in crate::quantity::CORRELATION_PARTS
+            .iter()
+            .map(|c| c.0)
+            .chain(measured::NAMES[measured::ROUTE_OUTPUTS..].iter().copied())
+        {
+            let (v, e) = measured(name).expect("measured::NAMES has every C_ij and diagnostic");
             rows.push(row(name, None, v, Some(e), n_traj));
         }
         rows.push(row(N_UNSTABLE, None, r.unstable.len() as f64, None, (r.present) as i64));

@@ -352,15 +352,31 @@ mod tests {
             |r| r.measure_collisions_per_particle = 100.0,
             |r| r.sample_every_s = 0.25,
             |r| r.engine = Engine::Dsmc,
-            |r| {
-                r.engine = Engine::Dsmc;
-                r.final_velocities = true;
-            },
         ] {
             let mut r = base.clone();
             edit(&mut r);
             assert_ne!(key(&r, 0.8), k, "{r:?}");
         }
+    }
+
+    #[test]
+    fn final_velocities_have_their_own_key_and_are_part_of_done() {
+        let mut dsmc = run();
+        dsmc.engine = Engine::Dsmc;
+        let mut snap = dsmc.clone();
+        snap.final_velocities = true;
+        assert_ne!(key(&snap, 0.8), key(&dsmc, 0.8), "a run with final velocities has a directory of its own");
+        let d = std::env::temp_dir().join(format!("usf-snap-state-{}", std::process::id()));
+        let job = Job { dir: d.clone(), ..job_for(&snap, 0.8, &d).unwrap() };
+        std::fs::create_dir_all(&d).unwrap();
+        std::fs::write(trajectory_path(&d, 0), b"x").unwrap();
+        assert_eq!(job.trajectory_state(0), TrajectoryState::Pending, "trajectory without its velocities");
+        std::fs::write(velocities_path(&d, 0), b"x").unwrap();
+        assert_eq!(job.trajectory_state(0), TrajectoryState::Done);
+        let plain = Job { final_velocities: false, ..job.clone() };
+        std::fs::remove_file(velocities_path(&d, 0)).unwrap();
+        assert_eq!(plain.trajectory_state(0), TrajectoryState::Done, "runs without velocities need none");
+        std::fs::remove_dir_all(&d).unwrap();
     }
 
     #[test]

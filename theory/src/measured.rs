@@ -17,8 +17,9 @@ use crate::modes::{eigenvalues, left_eigenvectors, q_matrix};
 use crate::quadrature::gauss_legendre;
 use crate::steady::{Steady, mode_matrix};
 
-/// Gauss–Legendre nodes over the half circle of impact directions: the integrand is a
-/// trigonometric polynomial of degree at most 5, integrated to round-off.
+/// Gauss–Legendre nodes over the half circle of impact directions: the integrand is an entire
+/// function (a trigonometric polynomial of degree at most 9 on [−π/2, π/2]), for which the rule
+/// converges geometrically; 24 nodes reach round-off (the bgmr04 closed form to 1e-10, tested).
 const ANGLE_NODES: usize = 24;
 
 /// The one-particle inputs of the route, measured (velocities in units of v_s).
@@ -116,6 +117,17 @@ pub fn measured_steady(alpha: f64, inputs: &MeasuredInputs) -> Steady<C64> {
     st
 }
 
+/// How far [`measured_steady`] is from a fixed point of the Grad model, in units of βz: the
+/// xy balance K P_xy + a_s P_yy and the yy balance βz (1 − P_yy) − ζ P_yy (K = βz + ζ; eqs.
+/// `ceq2`–`ceq3`; the energy balance holds by construction). Both vanish for the model's own
+/// steady state; for a measured one they say how far the modes' linearisation point is from the
+/// model's stationary manifold.
+pub fn steady_residuals(st: &Steady<C64>) -> (f64, f64) {
+    let bz = st.beta.re * st.z.re;
+    let k = bz + st.zeta.re;
+    ((k * st.pxy.re + st.a.re * st.pyy.re) / bz, (bz * (1.0 - st.pyy.re) - st.zeta.re * st.pyy.re) / bz)
+}
+
 /// B(0) of eq. `defB` on the `measured` route: C from `ec:124` with the measured T_ij,
 /// C_1j = (−1, −1, −P_xy/2, −P_yy/2) and the modes of M (eq. `eqy`) about [`measured_steady`],
 /// plus the measured moments.
@@ -132,7 +144,17 @@ pub fn measured_b0(alpha: f64, inputs: &MeasuredInputs) -> Result<[[f64; 4]; 4],
     }
     let m = mode_matrix(&st);
     let lambda = eigenvalues(&m);
+    // the solution of ec:124 assumes the kinetic pair lambda_3, lambda_4 complex and Q invertible
+    if !(lambda[2].im.abs() > 1e-9 * lambda[2].norm()) {
+        return Err(TheoryError::Numerical(format!(
+            "measured route: the kinetic modes are not a complex pair (lambda_3 = {})",
+            lambda[2]
+        )));
+    }
     let q = q_matrix(&left_eigenvectors(&m, &lambda, &st.eps), 2);
+    if crate::field::mat_inv(&q).is_none() {
+        return Err(TheoryError::Numerical("measured route: the left eigenvectors are not independent".into()));
+    }
     let c = |x: f64| C64::new(x, 0.0);
     let t: Mat4<C64> = std::array::from_fn(|i| std::array::from_fn(|j| c(inputs.t[i][j])));
     let c1 = [c(-1.0), c(-1.0), c(-0.5 * inputs.pxy), c(-0.5 * inputs.pyy)];

@@ -196,6 +196,31 @@ fn fed_with_the_jenkins_richman_inputs_the_route_is_the_exact_route() {
         }
     }
     assert!(measured_b0(1.0, &MeasuredInputs { t: [[0.0; 4]; 4], moments: [[0.0; 4]; 4], pxy: 0.0, pyy: 1.0 }).is_err());
+    // no shear stress: no steady shear rate, an error and not a panic
+    let d = th.exact(0.8);
+    let bad = MeasuredInputs {
+        t: std::array::from_fn(|i| std::array::from_fn(|j| d.t[i][j].re)),
+        moments: std::array::from_fn(|i| std::array::from_fn(|j| d.moments[i][j].re)),
+        pxy: 0.0,
+        pyy: d.steady.pyy.re,
+    };
+    assert!(measured_b0(0.8, &bad).is_err());
+    // far-off inputs (cooling rate, P_xy and P_yy scaled by up to 1e3 either way) give finite
+    // numbers or an error, never a panic or a NaN
+    for fz in [1e-3, 0.1, 1.0, 10.0, 1e3] {
+        for fp in [1e-3, 0.1, 1.0, 10.0, 1e3] {
+            for fy in [1e-3, 1.0, 1e3] {
+                let mut inp = bad.clone();
+                inp.t[0][1] *= fz;
+                inp.t[1][0] *= fz;
+                inp.pxy = d.steady.pxy.re * fp;
+                inp.pyy = d.steady.pyy.re * fy;
+                if let Ok(b) = measured_b0(0.8, &inp) {
+                    assert!(b.iter().flatten().all(|x| x.is_finite()), "{fz} {fp} {fy}: {b:?}");
+                }
+            }
+        }
+    }
 }
 
 #[test]
@@ -217,6 +242,8 @@ fn the_modes_follow_the_measured_steady_state() {
     {
         assert!((got / want - 1.0).abs() < 1e-12, "{name}: {got} vs {want}");
     }
+    let (rxy, ryy) = theory::measured::steady_residuals(&st);
+    assert!(rxy.abs() < 1e-12 && ryy.abs() < 1e-12, "the model's own steady state is a fixed point: {rxy} {ryy}");
     // a 10 % larger measured cooling rate: 10 % larger zeta and a_s, and another B(0)
     let b = measured_b0(alpha, &inputs).unwrap();
     inputs.t[0][1] *= 1.1;
@@ -224,5 +251,7 @@ fn the_modes_follow_the_measured_steady_state() {
     let st = measured_steady(alpha, &inputs);
     assert!((st.zeta.re / d.steady.zeta.re - 1.1).abs() < 1e-12 && (st.a.re / d.steady.a.re - 1.1).abs() < 1e-12);
     let b2 = measured_b0(alpha, &inputs).unwrap();
+    let (rxy, ryy) = theory::measured::steady_residuals(&st);
+    assert!(rxy.abs() > 1e-3 && ryy.abs() > 1e-3, "no longer a fixed point: {rxy} {ryy}");
     assert!((b2[1][1] - b[1][1]).abs() > 1e-3, "B22(0) does not respond to the steady state: {} {}", b[1][1], b2[1][1]);
 }

@@ -136,6 +136,16 @@ fn report(r: &JobReduction) {
         b22,
         eb22
     );
+    let m = |n: &str| r.measured.iter().find(|x| x.0 == n).map(|x| (x.1, x.2));
+    if let (Some(a), Some(ai), Some(rxy), Some(ryy), Some(t13)) =
+        (m("a_s"), m("a_s_imposed"), m("grad_residual_xy"), m("grad_residual_yy"), m("T13_over_identity"))
+    {
+        eprintln!(
+            "        measured steady state: a_s (energy balance) = {:.5} +- {:.1e} against a/(n v_s) = {:.5} +- {:.1e}; \
+             Grad balances xy {:+.3} +- {:.1e}, yy {:+.3} +- {:.1e}; T_13 / (a_s P_yy / 2) = {:.4} +- {:.1e}",
+            a.0, a.1, ai.0, ai.1, rxy.0, rxy.1, ryy.0, ryy.1, t13.0, t13.1
+        );
+    }
     eprintln!(
         "        transient {:.1}/lambda_2 = {:.2} s: start mismatch {:+.2e} -> expected residual {:+.1e}; window drift (T_1st - T_2nd)/T = {:+.2e} +- {:.1e} (z = {:+.2}) {}",
         t.transient_relaxation_times,

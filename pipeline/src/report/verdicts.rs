@@ -282,6 +282,17 @@ pub(super) fn conclusions_directive(ctx: &mut Ctx, d: &Directive) -> Result<Stri
     Ok(block(&format!("<ul class=\"conclusions\">{}</ul>", ctx.claims.join(""))))
 }
 
+/// A verdict cell of a points series against a theory route (the checker recomputes it).
+fn verdict_cell(fig: &FigureInputs, p: &Pairing, sc: &Score) -> String {
+    format!(
+        "<td class=\"l\" data-kind=\"verdict\"{}><span class=\"badge {v}\">{v}</span> {}, p = {}</td>",
+        attrs_html(&verdict_attrs(fig, p, sc)),
+        pct(sc.size),
+        text(&fmt_p(sc.significance.p_value)),
+        v = sc.verdict.name()
+    )
+}
+
 /// A verdict cell of one source against another (the checker recomputes it from `a`).
 fn sources_cell(a: &[(&str, String)], sc: &Score) -> String {
     format!(
@@ -361,8 +372,9 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
     let mut seen: Vec<String> = Vec::new();
     // (quantity, MD against DSMC, paper route against DSMC)
     let mut reading: Vec<(String, compare::Verdict, Option<compare::Verdict>)> = Vec::new();
-    // (quantity, exact route against DSMC, measured route against DSMC)
-    let mut measured_reading: Vec<(String, Option<compare::Verdict>, Option<compare::Verdict>)> = Vec::new();
+    // (quantity, exact route against DSMC, measured route against DSMC, measured against exact)
+    type MeasuredReading = (String, Option<compare::Verdict>, Option<compare::Verdict>, Option<compare::Verdict>);
+    let mut measured_reading: Vec<MeasuredReading> = Vec::new();
     for name in &d.args {
         let fig = ctx.fig(name, d)?;
         let (Some(theory), Some(reduced)) = (fig.theory.as_deref(), fig.reduced.as_deref()) else {
@@ -425,13 +437,7 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
                                 } else {
                                     exact_verdict = Some(sc.verdict);
                                 }
-                                format!(
-                                    "<td class=\"l\" data-kind=\"verdict\"{}><span class=\"badge {v}\">{v}</span> {}, p = {}</td>",
-                                    attrs_html(&verdict_attrs(fig, &p, &sc)),
-                                    pct(sc.size),
-                                    text(&fmt_p(sc.significance.p_value)),
-                                    v = sc.verdict.name()
-                                )
+                                verdict_cell(fig, &p, &sc)
                             }
                             None => "<td>—</td>".into(),
                         }
@@ -439,13 +445,26 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
                     None => "<td>—</td>".into(),
                 };
             }
+            // the measured route against the exact route (the same system with the JR inputs): is what
+            // the one-particle inputs change resolved at the measured route's own error bars?
+            let exact_model = ps.models.iter().find(|m| m.route == "exact" && m.th_q == ps.quantity);
+            let (vs_exact_cell, vs_exact) = match (exact_model, measured_verdict) {
+                (Some(m), Some(_)) => {
+                    let p = pairing(&PointsSeries { source: MEASURED_SOURCE.into(), ..ps.clone() }, m, None);
+                    match compare::compare(reduced, theory, &p).score(None, tol).map_err(ReportError::Input)? {
+                        Some(sc) => (verdict_cell(fig, &p, &sc), Some(sc.verdict)),
+                        None => ("<td>—</td>".to_string(), None),
+                    }
+                }
+                _ => ("<td>—</td>".to_string(), None),
+            };
             rows += &format!(
-                "<tr><th class=\"l\">{} (Fig. {})</th>{md_cell}{th_cells}{measured_cell}</tr>",
+                "<tr><th class=\"l\">{} (Fig. {})</th>{md_cell}{th_cells}{measured_cell}{vs_exact_cell}</tr>",
                 text(&names::quantity(&ps.quantity)),
                 names::figure_number(name)
             );
             reading.push((ps.quantity.clone(), sc.verdict, paper_verdict));
-            measured_reading.push((ps.quantity.clone(), exact_verdict, measured_verdict));
+            measured_reading.push((ps.quantity.clone(), exact_verdict, measured_verdict, vs_exact));
             detail += &detail_rows(fig, ps, reduced, theory);
         }
     }
@@ -472,21 +491,26 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
         list(&|r| r.2 == Some(Differs)),
         list(&shared),
     );
-    let mlist = |pred: &dyn Fn(&(String, Option<compare::Verdict>, Option<compare::Verdict>)) -> bool| {
+    let mlist = |pred: &dyn Fn(&MeasuredReading) -> bool| {
         let v: Vec<String> = measured_reading.iter().filter(|r| pred(r)).map(|r| text(&names::quantity(&r.0))).collect();
         if v.is_empty() { "none".to_string() } else { v.join(", ") }
     };
     let summary = if measured_reading.iter().any(|r| r.2.is_some()) {
+        let not_differs = |v: Option<compare::Verdict>| matches!(v, Some(Agrees | Close));
         format!(
-            "{summary}<p class=\"reading\"><strong>The one-particle distribution or the closure (same table, by this rule:</strong> the \
-             <code>measured</code> route is the exact route's correlation system fed with the one-particle inputs of the DSMC itself; where the \
-             exact route differs from DSMC and the measured route does not, the gap is the Jenkins–Richman distribution's; where the \
-             measured route differs as well, the closure aprox2 or the Grad model's mode structure leave a resolved gap<strong>).</strong> \
-             The exact route differs from DSMC for {}. The gap is the one-particle distribution's for {}; the closure or the modes \
-             leave a resolved gap for {}.</p>",
+            "{summary}<p class=\"reading\"><strong>The one-particle inputs or the closure (same table, by this rule:</strong> the \
+             <code>measured</code> route is the exact route's correlation system fed with the one-particle inputs of the DSMC itself \
+             (T_ij, the moments, and the steady state the modes are linearised about) instead of the Jenkins–Richman distribution and \
+             the Grad steady state built on it. Where the exact route differs from DSMC, the measured route does not, and the two \
+             routes differ from each other, the gap is the theory's one-particle inputs'; where the measured route differs from DSMC \
+             as well, the closure aprox2 or the mode structure leave a resolved gap; \"does not differ\" means no difference resolved \
+             at the measured route's own error bars, which are comparable to DSMC's<strong>).</strong> \
+             The exact route differs from DSMC for {}. The gap is the one-particle inputs' for {}; the closure or the modes leave a \
+             resolved gap for {}; the measured route resolves neither reading for {}.</p>",
             mlist(&|r| r.1 == Some(Differs)),
-            mlist(&|r| r.1 == Some(Differs) && matches!(r.2, Some(Agrees | Close))),
+            mlist(&|r| r.1 == Some(Differs) && not_differs(r.2) && r.3 == Some(Differs)),
             mlist(&|r| r.2 == Some(Differs)),
+            mlist(&|r| r.1 == Some(Differs) && not_differs(r.2) && r.3 != Some(Differs)),
         )
     } else {
         summary
@@ -495,13 +519,15 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
         "<table class=\"data diagnosis\" id=\"diagnosis\"><caption>The Boltzmann-level diagnosis. DSMC solves the Boltzmann equation \
          (no finite density, no spatial modes); MD − DSMC is what the Boltzmann description leaves out, theory − DSMC is \
          what the theory's approximations leave out. Each cell: the verdict over every α both series have (tolerance {}), \
-         the largest relative deviation from DSMC, and the p-value (MD − DSMC: z with both error bars).</caption>\
+         the largest relative deviation from DSMC, and the p-value (MD − DSMC and measured − DSMC: z with both error bars; the last \
+         column: the measured route against the exact route, with the measured route's error bars).</caption>\
          <thead><tr><th class=\"l\">quantity</th><th class=\"l\">MD against DSMC</th><th class=\"l\">theory (paper, O(ε²)) against DSMC</th>\
          <th class=\"l\">theory (exact route) against DSMC</th><th class=\"l\">theory fed by DSMC's χ (measured) against DSMC</th>\
-         </tr></thead><tbody>{rows}</tbody></table>{summary}\
+         <th class=\"l\">measured against the exact route</th></tr></thead><tbody>{rows}</tbody></table>{summary}\
          <details><summary>At every α: MD, DSMC and the theory, with MD − DSMC and theory − DSMC</summary>\
          <table class=\"data diagnosis-detail\"><caption>Per α and quantity. MD − DSMC: relative difference and z with both error \
-         bars; theory: the value and z = (DSMC − theory)/stderr(DSMC).</caption><thead><tr><th class=\"l\">quantity</th><th class=\"l\">α</th>\
+         bars; theory: the value and z = (DSMC − theory)/stderr(DSMC); measured: the value and z = (measured − DSMC) with both \
+         error bars.</caption><thead><tr><th class=\"l\">quantity</th><th class=\"l\">α</th>\
          <th>MD</th><th>DSMC</th><th>MD/DSMC − 1</th><th>z (MD − DSMC)</th><th>paper</th><th>z (DSMC)</th><th>exact</th><th>z (DSMC)</th>\
          <th>measured</th><th>z (measured − DSMC)</th></tr></thead>\
          <tbody>{detail}</tbody></table></details>",

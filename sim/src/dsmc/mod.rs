@@ -526,12 +526,13 @@ impl Gas {
         }
     }
 
-    /// Moment totals at the current time (the state is left as it is).
     /// The peculiar velocities now: V_x = W_x - a tau V_y.
     fn peculiar_velocities(&self) -> Vec<[f64; 2]> {
         let at = self.shear * self.tau;
         self.w.iter().map(|v| [v[0] - at * v[1], v[1]]).collect()
     }
+
+    /// Moment totals at the current time (the state is left as it is).
 
     fn sample(&self, collisions: u64, transient_end: u64, window_t0: f64) -> Sample {
         let at = self.shear * self.tau;
