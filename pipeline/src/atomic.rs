@@ -14,6 +14,17 @@ pub const TMP_MARKER: &str = ".tmp-";
 
 static COUNTER: AtomicU64 = AtomicU64::new(0);
 
+/// The writer's process id if `name` is a temporary of [`temp_path_for`]:
+/// `.<file>.tmp-<pid>-<n>`.
+pub fn temp_owner(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix('.')?;
+    let (_, tail) = rest.rsplit_once(TMP_MARKER)?;
+    let (pid, n) = tail.split_once('-')?;
+    (!pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()) && !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+        .then(|| pid.parse().ok())
+        .flatten()
+}
+
 /// A unique temporary path next to `dest` (same directory, hence same
 /// filesystem, so the final rename is atomic).
 pub fn temp_path_for(dest: &Path) -> PathBuf {

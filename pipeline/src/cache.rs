@@ -11,7 +11,7 @@
 //! `trajectories` reuses the first ones) or `max_lag_s` (used by `reduce`
 //! only).
 
-use crate::atomic::{TMP_MARKER, write_bytes_atomic};
+use crate::atomic::{temp_owner, write_bytes_atomic};
 use serde::{Deserialize, Serialize};
 use sim::{Engine, RunSpec, SampleEvery};
 use std::path::{Path, PathBuf};
@@ -259,18 +259,38 @@ pub fn trajectory_state(dir: &Path, index: u64) -> TrajectoryState {
     }
 }
 
-/// Removes temporary files left by an interrupted run.
+/// A temporary younger than this may belong to a live writer on another host sharing the data
+/// root (writes are buffered in memory, so a temporary lives for seconds).
+pub const STALE_AFTER: std::time::Duration = std::time::Duration::from_secs(600);
+
+/// Removes temporary files left by an interrupted run: only names of the pattern that
+/// [`crate::atomic::temp_path_for`] writes, only when older than [`STALE_AFTER`], and never one
+/// whose writer is a live process on this host. Another process's live temporaries and a user's
+/// own files (`notes.tmp-keep.txt`) are left alone.
 pub fn remove_stale_temps(dir: &Path) -> std::io::Result<usize> {
     let mut n = 0;
-    if let Ok(entries) = std::fs::read_dir(dir) {
-        for e in entries.flatten() {
-            if e.file_name().to_str().is_some_and(|s| s.contains(TMP_MARKER)) {
-                std::fs::remove_file(e.path())?;
-                n += 1;
+    let Ok(entries) = std::fs::read_dir(dir) else { return Ok(0) };
+    for e in entries.flatten() {
+        let Some(pid) = e.file_name().to_str().and_then(temp_owner) else { continue };
+        let old =
+            e.metadata().and_then(|m| m.modified()).ok().and_then(|t| t.elapsed().ok()).is_some_and(|age| age > STALE_AFTER);
+        if old && !process_alive(pid) {
+            match std::fs::remove_file(e.path()) {
+                Ok(()) => n += 1,
+                // another process cleaning the same directory got there first
+                Err(err) if err.kind() == std::io::ErrorKind::NotFound => {}
+                Err(err) => return Err(err),
             }
         }
     }
     Ok(n)
+}
+
+/// Whether `pid` is a running process on this host (Linux `/proc`; elsewhere every writer is
+/// taken for alive, so only [`STALE_AFTER`] protects, and nothing of a live one is removed).
+fn process_alive(pid: u32) -> bool {
+    let proc = Path::new("/proc");
+    !proc.is_dir() || proc.join(pid.to_string()).exists()
 }
 
 #[cfg(test)]
@@ -380,6 +400,39 @@ mod tests {
         let mut m3 = m.clone();
         m3.base_seed = 8;
         assert!(matches!(ensure_manifest(&d, &m3), Err(CacheError::Mismatch { .. })));
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn stale_temporaries_only_of_dead_writers_and_of_our_pattern() {
+        let d = std::env::temp_dir().join(format!("usf-stale-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let dead = {
+            let mut c = std::process::Command::new("true").spawn().unwrap();
+            let pid = c.id();
+            c.wait().unwrap();
+            pid
+        };
+        let me = std::process::id();
+        let old = std::time::SystemTime::now() - 2 * STALE_AFTER;
+        let make = |name: &str, aged: bool| {
+            let p = d.join(name);
+            let f = std::fs::File::create(&p).unwrap();
+            if aged {
+                f.set_modified(old).unwrap();
+            }
+            p
+        };
+        let orphan = make(&format!(".traj-00001.parquet.tmp-{dead}-0"), true);
+        let young = make(&format!(".traj-00002.parquet.tmp-{dead}-1"), false);
+        let live = make(&format!(".manifest.toml.tmp-{me}-2"), true);
+        let user = make("notes.tmp-keep.txt", true);
+        let user2 = make(".notes.tmp-keep", true);
+        assert_eq!(remove_stale_temps(&d).unwrap(), 1);
+        assert!(!orphan.exists(), "an old temporary of a dead writer goes");
+        for kept in [&young, &live, &user, &user2] {
+            assert!(kept.exists(), "{} must stay", kept.display());
+        }
         std::fs::remove_dir_all(&d).unwrap();
     }
 }

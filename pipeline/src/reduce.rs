@@ -72,6 +72,12 @@ pub enum ReduceError {
          replicate): the measured steady state is outside the Grad model's range"
     )]
     Measured { run: String, alpha: f64, quantity: String },
+    #[error(
+        "{path}: holds trajectory {} (seed {}), but this file is trajectory {} (seed {}) of its run: a foreign or misplaced \
+         file; delete it and rerun `simulate`",
+        found.index, found.seed, want.index, want.seed
+    )]
+    Foreign { path: PathBuf, found: TrajectoryId, want: TrajectoryId },
     #[error(transparent)]
     Table(#[from] TableError),
 }
@@ -186,7 +192,12 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
     let contributions: Vec<Contribution> = done
         .par_iter()
         .map(|&index| -> Result<Contribution, ReduceError> {
-            let (tr, _) = read_trajectory(&trajectory_path(&job.dir, index))?;
+            let path = trajectory_path(&job.dir, index);
+            let (tr, id) = read_trajectory(&path)?;
+            let want = TrajectoryId { index, seed: trajectory_seed(job.base_seed, alpha, index) };
+            if id != want {
+                return Err(ReduceError::Foreign { path, found: id, want });
+            }
             let serr = |source| ReduceError::Stats { run: run.name.clone(), alpha, index, source };
             let moments: Vec<SampleMoments> = tr.samples.iter().map(|s| SampleMoments(s.moments.to_array())).collect();
             let mut one = OneTime.accumulate(&moments).map_err(serr)?;

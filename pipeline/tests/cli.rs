@@ -267,6 +267,21 @@ fn simulate_resume_shard_and_reduce_on_dsmc() {
     assert!(norm.windows(2).all(|w| w[1].s > w[0].s));
     assert!(d.path("reduced/fig5.meta.toml").is_file());
 
+    // A trajectory of another alpha copied over one of this run: refused, naming the file.
+    let (a, b) =
+        (&trajs[0], trajs.iter().find(|p| p.parent() != trajs[0].parent() && p.file_name() == trajs[0].file_name()).unwrap());
+    let saved = std::fs::read(a).unwrap();
+    std::fs::copy(b, a).unwrap();
+    let out = run(REDUCE, &r, &d.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success()
+            && err.contains("foreign or misplaced")
+            && err.contains(&a.strip_prefix(&d.0).unwrap().display().to_string()),
+        "{err}"
+    );
+    std::fs::write(a, saved).unwrap();
+
     std::fs::remove_file(&trajs[0]).unwrap();
     let out = run(REDUCE, &r, &d.0);
     let err = String::from_utf8_lossy(&out.stderr);
