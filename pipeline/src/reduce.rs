@@ -25,7 +25,7 @@ use crate::config::{ReducedSpec, RunDef, TimeAxis};
 use crate::quantity::{N_UNSTABLE, ReducedQuantity};
 use crate::simulate::{Job, rate_enhancement};
 use crate::table::{ReducedRow, ReplicateRow, TableError};
-use crate::trajectory_io::{TrajectoryId, read_trajectory, read_velocities};
+use crate::trajectory_io::{Checked, TrajectoryId, read_trajectory, read_velocities};
 use rayon::prelude::*;
 use serde::Serialize;
 use sim::SampleEvery;
@@ -123,6 +123,8 @@ pub struct JobReduction {
     pub failed: u64,
     pub unstable: Vec<Excluded>,
     pub used: u64,
+    /// Trajectories read without a checksum to verify (written before files carried one).
+    pub unverified: u64,
     pub homogeneity_threshold: f64,
     /// Ensemble median of each mode's window mean over its ideal-gas value
     /// (density x, density y, velocity profile): the enhancement common to
@@ -159,6 +161,7 @@ struct Contribution {
     modes: [f64; 3],
     /// [`measured::snapshot_totals`] of the final velocities.
     snapshot: Option<Vec<f64>>,
+    checked: Checked,
 }
 
 /// Reduces one (run, alpha). Trajectories are read in parallel but pooled
@@ -193,7 +196,7 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
         .par_iter()
         .map(|&index| -> Result<Contribution, ReduceError> {
             let path = trajectory_path(&job.dir, index);
-            let (tr, id) = read_trajectory(&path)?;
+            let (tr, id, checked) = read_trajectory(&path)?;
             let want = TrajectoryId { index, seed: trajectory_seed(job.base_seed, alpha, index) };
             if id != want {
                 return Err(ReduceError::Foreign { path, found: id, want });
@@ -239,6 +242,7 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
                 halves: checks::half_window_totals(&tr.samples),
                 modes: checks::mode_means(&tr.samples),
                 snapshot,
+                checked,
             })
         })
         .collect::<Result<_, _>>()?;
@@ -359,6 +363,7 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
         failed,
         unstable,
         used: usable.len() as u64,
+        unverified: contributions.iter().filter(|c| c.checked == Checked::Legacy).count() as u64,
         homogeneity_threshold: threshold,
         median_over_ideal,
         one_time,

@@ -1,7 +1,9 @@
 //! One trajectory's time series as a parquet file: columns `time`,
 //! `collisions`, the 11 moment sums ([`sim::MomentSums::NAMES`]), the 3
 //! virial components and the 3 homogeneity modes; the trajectory's totals
-//! ([`sim::TrajectoryStats`]), its index and seed as file metadata. A run with
+//! ([`sim::TrajectoryStats`]), its index and seed, and a blake3 checksum of all of it as file
+//! metadata; reading verifies the checksum (files written before it existed read as
+//! [`Checked::Legacy`]). A run with
 //! `final_velocities` also stores each trajectory's last velocities (columns `vx`, `vy`), with
 //! the same identity and a blake3 checksum of the numbers, verified on reading.
 
@@ -44,6 +46,35 @@ pub fn trajectory_frame(tr: &Trajectory) -> PolarsResult<DataFrame> {
     DataFrame::new(s.len(), cols)
 }
 
+/// Whether a read trajectory's checksum was verified.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Checked {
+    Verified,
+    /// Written before trajectories carried a checksum: nothing to verify against.
+    Legacy,
+}
+
+const META_TRAJECTORY_CHECKSUM: &str = "usf.blake3";
+
+/// blake3 of everything a trajectory file holds: identity, totals and every sample.
+fn trajectory_checksum(tr: &Trajectory, id: TrajectoryId, stats_toml: &str) -> String {
+    let mut h = blake3::Hasher::new();
+    h.update(&id.index.to_le_bytes());
+    h.update(&id.seed.to_le_bytes());
+    h.update(stats_toml.as_bytes());
+    for x in &tr.samples {
+        h.update(&x.time.to_le_bytes());
+        h.update(&x.collisions.to_le_bytes());
+        for v in x.moments.to_array().iter().chain(&x.virial) {
+            h.update(&v.to_le_bytes());
+        }
+        for v in [x.homogeneity.density_mode_x, x.homogeneity.density_mode_y, x.homogeneity.velocity_profile_mode] {
+            h.update(&v.to_le_bytes());
+        }
+    }
+    h.finalize().to_hex().to_string()
+}
+
 /// Writes the trajectory atomically to `path`.
 pub fn write_trajectory(path: &Path, tr: &Trajectory, id: TrajectoryId) -> Result<(), TableError> {
     let perr = |source| TableError::Polars { path: path.to_path_buf(), source };
@@ -54,6 +85,7 @@ pub fn write_trajectory(path: &Path, tr: &Trajectory, id: TrajectoryId) -> Resul
         message: e.to_string(),
     })?;
     let meta = vec![
+        (META_TRAJECTORY_CHECKSUM.to_string(), trajectory_checksum(tr, id, &stats)),
         (META_STATS.to_string(), stats),
         (META_INDEX.to_string(), id.index.to_string()),
         (META_SEED.to_string(), id.seed.to_string()),
@@ -78,15 +110,16 @@ fn open_with_metadata(path: &Path) -> Result<(ParquetReader<std::fs::File>, Vec<
     Ok((reader, kv))
 }
 
-/// Reads a trajectory written by [`write_trajectory`].
-pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajectoryId), TableError> {
+/// Reads a trajectory written by [`write_trajectory`], refusing one whose content does not match
+/// its checksum.
+pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajectoryId, Checked), TableError> {
     let perr = |source| TableError::Polars { path: path.to_path_buf(), source };
     let schema_err =
         |column: &str, message: String| TableError::Schema { path: path.to_path_buf(), column: column.to_string(), message };
     let (reader, kv) = open_with_metadata(path)?;
     let get = |k: &str| kv.iter().find(|(key, _)| key == k).map(|(_, v)| v.clone());
-    let stats: TrajectoryStats = toml::from_str(&get(META_STATS).ok_or_else(|| schema_err(META_STATS, "missing".into()))?)
-        .map_err(|e| schema_err(META_STATS, e.to_string()))?;
+    let stats_toml = get(META_STATS).ok_or_else(|| schema_err(META_STATS, "missing".into()))?;
+    let stats: TrajectoryStats = toml::from_str(&stats_toml).map_err(|e| schema_err(META_STATS, e.to_string()))?;
     let parse_u64 = |k: &str| -> Result<u64, TableError> {
         get(k)
             .ok_or_else(|| schema_err(k, "missing".into()))?
@@ -129,7 +162,18 @@ pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajectoryId), TableE
             },
         })
         .collect();
-    Ok((Trajectory { samples, stats }, id))
+    let tr = Trajectory { samples, stats };
+    let checked = match get(META_TRAJECTORY_CHECKSUM) {
+        None => Checked::Legacy,
+        Some(c) if c == trajectory_checksum(&tr, id, &stats_toml) => Checked::Verified,
+        Some(_) => {
+            return Err(schema_err(
+                META_TRAJECTORY_CHECKSUM,
+                "the trajectory does not match its checksum (corrupt file: delete it and rerun simulate)".into(),
+            ));
+        }
+    };
+    Ok((tr, id, checked))
 }
 
 const META_CHECKSUM: &str = "usf.velocities_blake3";
@@ -263,9 +307,31 @@ mod tests {
         let tr = fake(17);
         let id = TrajectoryId { index: 7, seed: u64::MAX - 3 };
         write_trajectory(&p, &tr, id).unwrap();
-        let (back, back_id) = read_trajectory(&p).unwrap();
+        let (back, back_id, checked) = read_trajectory(&p).unwrap();
         assert_eq!(back, tr);
         assert_eq!(back_id, id);
+        assert_eq!(checked, Checked::Verified);
+        // one sample changed behind the checksum's back: refused
+        let mut bad = tr.clone();
+        bad.samples[5].moments.v2 += 1e-12;
+        let mut df = trajectory_frame(&bad).unwrap();
+        let stats = toml::to_string(&tr.stats).unwrap();
+        let good_sum = trajectory_checksum(&tr, id, &stats);
+        let meta = |sum: Option<String>| {
+            let mut m = vec![
+                (META_STATS.to_string(), stats.clone()),
+                (META_INDEX.to_string(), "7".to_string()),
+                (META_SEED.to_string(), id.seed.to_string()),
+            ];
+            m.extend(sum.map(|s| (META_TRAJECTORY_CHECKSUM.to_string(), s)));
+            m
+        };
+        std::fs::write(&p, parquet_bytes(&mut df, &meta(Some(good_sum))).unwrap()).unwrap();
+        let e = read_trajectory(&p).unwrap_err().to_string();
+        assert!(e.contains("checksum"), "{e}");
+        // a file from before checksums: read, and said to be unverified
+        std::fs::write(&p, parquet_bytes(&mut df, &meta(None)).unwrap()).unwrap();
+        assert_eq!(read_trajectory(&p).unwrap().2, Checked::Legacy);
         std::fs::remove_dir_all(&d).unwrap();
     }
 }

@@ -206,8 +206,8 @@ fn simulate_resume_shard_and_reduce_on_dsmc() {
     for p in &trajs {
         let rel = p.strip_prefix(d.path("full")).unwrap();
         let q = d.path("sharded").join(rel);
-        let (ta, ia) = pipeline::trajectory_io::read_trajectory(p).unwrap();
-        let (tb, ib) = pipeline::trajectory_io::read_trajectory(&q).unwrap();
+        let (ta, ia, _) = pipeline::trajectory_io::read_trajectory(p).unwrap();
+        let (tb, ib, _) = pipeline::trajectory_io::read_trajectory(&q).unwrap();
         assert_eq!(ia, ib);
         assert_eq!(ta, tb, "{rel:?} depends on threads or shards");
     }
@@ -239,7 +239,8 @@ fn simulate_resume_shard_and_reduce_on_dsmc() {
             .unwrap();
         let (mut n, mut sx, mut sxx, mut count) = (0.0, 0.0, 0.0, 0.0);
         for i in 0..4 {
-            let (tr, _) = pipeline::trajectory_io::read_trajectory(&pipeline::cache::trajectory_path(&dir, i)).unwrap();
+            let (tr, _, checked) = pipeline::trajectory_io::read_trajectory(&pipeline::cache::trajectory_path(&dir, i)).unwrap();
+            assert_eq!(checked, pipeline::trajectory_io::Checked::Verified);
             for smp in &tr.samples {
                 n += 1.0;
                 sx += smp.moments.v2;

@@ -136,6 +136,13 @@ fn report(r: &JobReduction) {
         b22,
         eb22
     );
+    if r.unverified > 0 {
+        eprintln!(
+            "        warning: {} of {} trajectories were written before trajectory files carried a checksum: read, not verified \
+             (delete the run's directory and rerun simulate to have them verified)",
+            r.unverified, r.present
+        );
+    }
     let m = |n: &str| r.measured.iter().find(|x| x.0 == n).map(|x| (x.1, x.2));
     if let (Some(a), Some(ai), Some(rxy), Some(ryy), Some(t13)) =
         (m("a_s"), m("a_s_imposed"), m("grad_residual_xy"), m("grad_residual_yy"), m("T13_over_identity"))

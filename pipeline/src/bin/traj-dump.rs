@@ -12,7 +12,7 @@ fn main() -> std::process::ExitCode {
 fn run() -> Result<()> {
     sim::sigpipe::restore_default();
     let path = std::env::args_os().nth(1).context("usage: traj-dump FILE.parquet")?;
-    let (tr, id) = read_trajectory(path.as_ref())?;
+    let (tr, id, _) = read_trajectory(path.as_ref())?;
     let mut out = std::io::stdout().lock();
     writeln!(out, "# trajectory {} seed {}", id.index, id.seed)?;
     for line in toml::to_string(&tr.stats)?.lines() {
