@@ -15,14 +15,23 @@ pub const TMP_MARKER: &str = ".tmp-";
 static COUNTER: AtomicU64 = AtomicU64::new(0);
 
 /// The writer's process id if `name` is a temporary of [`temp_path_for`]:
-/// `.<file>.tmp-<pid>-<n>`.
+/// `.<file>.tmp-<pid>-<random>-<n>`.
 pub fn temp_owner(name: &str) -> Option<u32> {
     let rest = name.strip_prefix('.')?;
     let (_, tail) = rest.rsplit_once(TMP_MARKER)?;
-    let (pid, n) = tail.split_once('-')?;
-    (!pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit()) && !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
-        .then(|| pid.parse().ok())
-        .flatten()
+    let mut parts = tail.split('-');
+    let (pid, random, n) = (parts.next()?, parts.next()?, parts.next()?);
+    let digits =
+        |s: &str, hex: bool| !s.is_empty() && s.bytes().all(|b| if hex { b.is_ascii_hexdigit() } else { b.is_ascii_digit() });
+    (parts.next().is_none() && digits(pid, false) && digits(random, true) && digits(n, false)).then(|| pid.parse().ok()).flatten()
+}
+
+/// A random number fixed for this process, so that temporaries of two processes with the same
+/// id (on two hosts sharing a data root) never share a name.
+fn process_nonce() -> u64 {
+    use std::hash::{BuildHasher, Hasher};
+    static NONCE: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    *NONCE.get_or_init(|| std::collections::hash_map::RandomState::new().build_hasher().finish())
 }
 
 /// A unique temporary path next to `dest` (same directory, hence same
@@ -30,7 +39,7 @@ pub fn temp_owner(name: &str) -> Option<u32> {
 pub fn temp_path_for(dest: &Path) -> PathBuf {
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
     let name = dest.file_name().and_then(|n| n.to_str()).unwrap_or("file");
-    let tmp = format!(".{name}{TMP_MARKER}{}-{n}", std::process::id());
+    let tmp = format!(".{name}{TMP_MARKER}{}-{:016x}-{n}", std::process::id(), process_nonce());
     dest.with_file_name(tmp)
 }
 
@@ -62,6 +71,68 @@ where
 /// Atomic write of a byte buffer.
 pub fn write_bytes_atomic(dest: &Path, bytes: &[u8]) -> io::Result<()> {
     write_atomic(dest, |f| f.write_all(bytes))
+}
+
+/// Files that belong together (a table's CSV, parquet and metadata; a figure's SVG, PNG, CSV
+/// and caption), written as one set: each is staged as a temporary beside its destination and
+/// flushed to disk, and only [`FileSet::commit`], once every file is staged, renames them into
+/// place. A failure while staging (a full disk) leaves every destination as it was and removes
+/// the temporaries; a set dropped without commit is discarded the same way.
+#[derive(Debug, Default)]
+pub struct FileSet {
+    /// (temporary, destination)
+    staged: Vec<(PathBuf, PathBuf)>,
+}
+
+impl FileSet {
+    pub fn new() -> FileSet {
+        FileSet::default()
+    }
+
+    /// Stages `bytes` for `dest` (creating its directory).
+    pub fn add(&mut self, dest: &Path, bytes: &[u8]) -> io::Result<()> {
+        self.add_with(dest, |tmp| {
+            let mut f = File::create(tmp)?;
+            f.write_all(bytes)?;
+            f.flush()
+        })
+    }
+
+    /// Stages `dest` by letting `write` create the file at the temporary path it is given.
+    pub fn add_with(&mut self, dest: &Path, write: impl FnOnce(&Path) -> io::Result<()>) -> io::Result<()> {
+        if let Some(dir) = dest.parent().filter(|d| !d.as_os_str().is_empty()) {
+            fs::create_dir_all(dir)?;
+        }
+        let tmp = temp_path_for(dest);
+        // registered first, so that a failing writer's partial file is removed on drop
+        self.staged.push((tmp.clone(), dest.to_path_buf()));
+        write(&tmp)?;
+        File::open(&tmp)?.sync_all()
+    }
+
+    /// Renames every staged file into place; returns the destinations.
+    pub fn commit(mut self) -> io::Result<Vec<PathBuf>> {
+        let staged = std::mem::take(&mut self.staged);
+        let mut done = Vec::new();
+        for (i, (tmp, dest)) in staged.iter().enumerate() {
+            if let Err(e) = fs::rename(tmp, dest) {
+                for (t, _) in &staged[i..] {
+                    let _ = fs::remove_file(t);
+                }
+                return Err(io::Error::new(e.kind(), format!("{}: {e}", dest.display())));
+            }
+            done.push(dest.clone());
+        }
+        Ok(done)
+    }
+}
+
+impl Drop for FileSet {
+    fn drop(&mut self) {
+        for (tmp, _) in &self.staged {
+            let _ = fs::remove_file(tmp);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -101,6 +172,42 @@ mod tests {
         let names: Vec<_> = fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(names.len(), 1, "{names:?}");
         fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn a_set_is_written_whole_or_not_at_all() {
+        let d = scratch("set");
+        let (a, b) = (d.join("t.csv"), d.join("t.parquet"));
+        let mut set = FileSet::new();
+        set.add(&a, b"old csv").unwrap();
+        set.add(&b, b"old parquet").unwrap();
+        assert!(!a.exists() && !b.exists(), "nothing in place before commit");
+        assert_eq!(set.commit().unwrap(), vec![a.clone(), b.clone()]);
+        // the second file fails while staging (a full disk): neither changes, no temporary stays
+        let mut set = FileSet::new();
+        set.add(&a, b"new csv").unwrap();
+        let err = set.add_with(&b, |tmp| {
+            fs::write(tmp, b"half")?;
+            Err(io::Error::other("no space left on device"))
+        });
+        assert!(err.is_err());
+        drop(set);
+        assert_eq!(fs::read(&a).unwrap(), b"old csv");
+        assert_eq!(fs::read(&b).unwrap(), b"old parquet");
+        let names: Vec<_> = fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names.len(), 2, "{names:?}");
+        fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn temporaries_name_their_owner_and_nothing_else_does() {
+        let t = temp_path_for(Path::new("/a/traj-00001.parquet"));
+        assert_eq!(temp_owner(t.file_name().unwrap().to_str().unwrap()), Some(std::process::id()));
+        for other in
+            ["notes.tmp-keep.txt", ".notes.tmp-keep", ".x.tmp-12-zz-3", ".x.tmp-12-ab", ".x.tmp-12-ab-3-4", "x.tmp-1-a-2"]
+        {
+            assert_eq!(temp_owner(other), None, "{other}");
+        }
     }
 
     #[test]

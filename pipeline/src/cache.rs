@@ -288,7 +288,7 @@ pub fn remove_stale_temps(dir: &Path) -> std::io::Result<usize> {
 
 /// Whether `pid` is a running process on this host (Linux `/proc`; elsewhere every writer is
 /// taken for alive, so only [`STALE_AFTER`] protects, and nothing of a live one is removed).
-fn process_alive(pid: u32) -> bool {
+pub(crate) fn process_alive(pid: u32) -> bool {
     let proc = Path::new("/proc");
     !proc.is_dir() || proc.join(pid.to_string()).exists()
 }
@@ -423,9 +423,9 @@ mod tests {
             }
             p
         };
-        let orphan = make(&format!(".traj-00001.parquet.tmp-{dead}-0"), true);
-        let young = make(&format!(".traj-00002.parquet.tmp-{dead}-1"), false);
-        let live = make(&format!(".manifest.toml.tmp-{me}-2"), true);
+        let orphan = make(&format!(".traj-00001.parquet.tmp-{dead}-9f3a-0"), true);
+        let young = make(&format!(".traj-00002.parquet.tmp-{dead}-9f3a-1"), false);
+        let live = make(&format!(".manifest.toml.tmp-{me}-9f3a-2"), true);
         let user = make("notes.tmp-keep.txt", true);
         let user2 = make(".notes.tmp-keep", true);
         assert_eq!(remove_stale_temps(&d).unwrap(), 1);

@@ -12,6 +12,7 @@
 pub mod atomic;
 pub mod bench_error;
 pub mod cache;
+pub mod claim;
 pub mod cli;
 pub mod config;
 pub mod plot;

@@ -72,6 +72,11 @@ pub enum ReduceError {
          replicate): the measured steady state is outside the Grad model's range"
     )]
     Measured { run: String, alpha: f64, quantity: String },
+    // the causes are part of the message (not `#[source]`), so that it is printed once
+    #[error("run `{run}`, alpha = {alpha}: {error} (rerun `simulate`: it rewrites a missing manifest and refuses an edited one)")]
+    Manifest { run: String, alpha: f64, error: crate::cache::CacheError },
+    #[error("{error}; delete the file and rerun `simulate`")]
+    Unreadable { error: TableError },
     #[error(
         "{path}: holds trajectory {} (seed {}), but this file is trajectory {} (seed {}) of its run: a foreign or misplaced \
          file; delete it and rerun `simulate`",
@@ -181,6 +186,18 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
     if missing > 0 && !allow_partial {
         return Err(ReduceError::Missing { run: name, alpha, missing, planned: job.trajectories, dir: job.dir.clone() });
     }
+    // the directory's manifest must describe this run (an edited or deleted one is not trusted)
+    if !done.is_empty() {
+        let manifest =
+            crate::cache::read_manifest(&job.dir).map_err(|error| ReduceError::Manifest { run: name.clone(), alpha, error })?;
+        if !manifest.same_run(&job.manifest) {
+            return Err(ReduceError::Manifest {
+                run: name,
+                alpha,
+                error: crate::cache::CacheError::Mismatch { path: job.dir.join(crate::cache::MANIFEST) },
+            });
+        }
+    }
     let dt = match job.spec.sample_every {
         SampleEvery::Time(dt) => dt,
         SampleEvery::CollisionsPerParticle(_) => unreachable!("simulate samples on a time grid"),
@@ -196,7 +213,7 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
         .par_iter()
         .map(|&index| -> Result<Contribution, ReduceError> {
             let path = trajectory_path(&job.dir, index);
-            let (tr, id, checked) = read_trajectory(&path)?;
+            let (tr, id, checked) = read_trajectory(&path).map_err(|error| ReduceError::Unreadable { error })?;
             let want = TrajectoryId { index, seed: trajectory_seed(job.base_seed, alpha, index) };
             if id != want {
                 return Err(ReduceError::Foreign { path, found: id, want });

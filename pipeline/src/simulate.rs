@@ -21,8 +21,9 @@ use crate::cache::{
     self, CacheError, Manifest, ManifestInfo, RunKey, Shard, TrajectoryState, run_dir, run_key_with_outputs, trajectory_path,
     trajectory_seed, velocities_path,
 };
+use crate::claim::{ClaimOutcome, claim_path, try_claim};
 use crate::config::RunDef;
-use crate::trajectory_io::{TrajectoryId, write_trajectory, write_velocities};
+use crate::trajectory_io::{TrajectoryId, read_trajectory, read_velocities, write_trajectory, write_velocities};
 use crate::units::{BOLTZMANN_COLLISIONS_PER_S, enskog_chi_disks, packing_fraction, time_from_s};
 use rayon::prelude::*;
 use sim::{Engine, RunSpec, SampleEvery, SystemParams};
@@ -221,14 +222,18 @@ pub struct Outcome {
     pub collisions: u64,
     /// (job, index, message) of trajectories the engine rejected.
     pub failures: Vec<(usize, u64, String)>,
+    /// Tasks another process (sharing the data root) finished meanwhile.
+    pub done_by_others: u64,
 }
 
 /// Progress hooks (the binary hangs a progress bar on them).
 pub trait Progress: Sync {
     /// `delta` more collisions were simulated somewhere.
     fn collisions(&self, delta: u64);
-    /// A trajectory finished (or failed).
+    /// A trajectory finished (or failed, or was done by another process).
     fn trajectory_done(&self);
+    /// Every task left is being simulated by another process; this one waits for them.
+    fn waiting(&self, _tasks: usize, _owner: &str) {}
 }
 
 /// A no-op [`Progress`].
@@ -238,60 +243,175 @@ impl Progress for Silent {
     fn trajectory_done(&self) {}
 }
 
+/// A cached file that failed its check and was moved aside.
+#[derive(Debug, Clone)]
+pub struct Quarantined {
+    pub path: PathBuf,
+    pub moved_to: PathBuf,
+    pub reason: String,
+}
+
+/// Checks every cached trajectory of `shard` as `reduce` will read it (checksum, finite values,
+/// the index and seed of its place; with `final_velocities` also the velocity file). A file that
+/// fails is moved aside to `<name>.corrupt-<unix seconds>` (never deleted), so that the
+/// trajectory is simulated again.
+pub fn verify_cached(jobs: &[Job], shard: Shard) -> Result<Vec<Quarantined>, ExecuteError> {
+    let cached: Vec<(usize, u64)> = jobs
+        .iter()
+        .enumerate()
+        .flat_map(|(j, job)| (0..job.trajectories).filter(move |&i| shard.contains(i)).map(move |i| (j, i)))
+        .filter(|&(j, i)| jobs[j].trajectory_state(i) == TrajectoryState::Done)
+        .collect();
+    let bad: Vec<(PathBuf, Vec<PathBuf>, String)> = cached
+        .par_iter()
+        .filter_map(|&(j, index)| {
+            let job = &jobs[j];
+            let traj = trajectory_path(&job.dir, index);
+            let want = TrajectoryId { index, seed: trajectory_seed(job.base_seed, job.alpha, index) };
+            let reason = match read_trajectory(&traj) {
+                Err(e) => Some(e.to_string()),
+                Ok((_, id, _)) if id != want => {
+                    Some(format!("holds trajectory {} (seed {}), not {} (seed {})", id.index, id.seed, want.index, want.seed))
+                }
+                Ok(_) if job.final_velocities => {
+                    read_velocities(&velocities_path(&job.dir, index), want).err().map(|e| e.to_string())
+                }
+                Ok(_) => None,
+            };
+            let mut files = vec![traj.clone()];
+            if job.final_velocities {
+                files.push(velocities_path(&job.dir, index));
+            }
+            reason.map(|r| (traj, files, r))
+        })
+        .collect();
+    let stamp = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
+    let mut out = Vec::new();
+    for (path, files, reason) in bad {
+        let mut moved_to = path.clone();
+        for f in files {
+            let to = f.with_file_name(format!("{}.corrupt-{stamp}", f.file_name().and_then(|n| n.to_str()).unwrap_or("file")));
+            match std::fs::rename(&f, &to) {
+                Ok(()) if f == path => moved_to = to,
+                Ok(()) => {}
+                // moved by another process checking the same file, or a missing velocity file
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(source) => return Err(CacheError::Io { path: f, source }.into()),
+            }
+        }
+        out.push(Quarantined { path, moved_to, reason });
+    }
+    Ok(out)
+}
+
+/// Writes (or checks) the manifest of every planned run whose directory exists or has work,
+/// and removes stale temporaries where there is work: a deleted manifest is rewritten and an
+/// edited one refused, also when every trajectory is cached.
+pub fn prepare_run_dirs(jobs: &[Job], tasks: &[Task]) -> Result<(), ExecuteError> {
+    for (j, job) in jobs.iter().enumerate() {
+        let has_work = tasks.iter().any(|t| t.job == j);
+        if has_work || job.dir.is_dir() {
+            cache::ensure_manifest(&job.dir, &job.manifest)?;
+        }
+        if has_work {
+            cache::remove_stale_temps(&job.dir).map_err(|source| CacheError::Io { path: job.dir.clone(), source })?;
+        }
+    }
+    Ok(())
+}
+
+/// How often a process whose remaining tasks are all claimed by others looks again.
+const CLAIM_POLL: std::time::Duration = std::time::Duration::from_millis(500);
+
 /// Runs `tasks` in parallel. Each trajectory's file is written atomically
 /// when it finishes, so an interruption loses only the trajectories in
 /// flight. Engine errors (e.g. inelastic collapse) are recorded in a
 /// `.failed.toml` marker and returned; they do not stop the other tasks.
-/// I/O errors do.
+/// I/O errors do. A task another process has claimed ([`crate::claim`]) is left to it and
+/// waited for, and taken over if that process goes away, so processes sharing a data root
+/// split the work.
 pub fn execute(jobs: &[Job], tasks: &[Task], progress: &dyn Progress) -> Result<Outcome, ExecuteError> {
-    for (j, job) in jobs.iter().enumerate() {
-        if tasks.iter().any(|t| t.job == j) {
-            cache::ensure_manifest(&job.dir, &job.manifest)?;
-            cache::remove_stale_temps(&job.dir).map_err(|source| CacheError::Io { path: job.dir.clone(), source })?;
-        }
-    }
+    prepare_run_dirs(jobs, tasks)?;
     let failures = Mutex::new(Vec::new());
     let written = AtomicU64::new(0);
     let collisions = AtomicU64::new(0);
-    tasks.par_iter().try_for_each(|t| -> Result<(), ExecuteError> {
-        let job = &jobs[t.job];
-        let last = AtomicU64::new(0);
-        let cb = |done: u64| {
-            let prev = last.swap(done, Ordering::Relaxed);
-            progress.collisions(done.saturating_sub(prev));
-        };
-        let id = TrajectoryId { index: t.index, seed: t.seed };
-        let result = if job.final_velocities {
-            sim::dsmc::run_with_final_velocities(&job.spec, t.seed, &cb).map(|(tr, v)| (tr, Some(v)))
-        } else {
-            sim::run_trajectory(&job.spec, t.seed, &cb).map(|tr| (tr, None))
-        };
-        match result {
-            Ok((tr, velocities)) => {
-                // the velocities first: the trajectory file marks the task done
-                if let Some(v) = velocities {
-                    write_velocities(&velocities_path(&job.dir, t.index), &v, id)?;
+    let by_others = AtomicU64::new(0);
+    let mut left: Vec<Task> = tasks.to_vec();
+    while !left.is_empty() {
+        let busy = Mutex::new(Vec::new());
+        left.par_iter().try_for_each(|t| -> Result<(), ExecuteError> {
+            let job = &jobs[t.job];
+            if job.trajectory_state(t.index) != TrajectoryState::Pending {
+                by_others.fetch_add(1, Ordering::Relaxed);
+                progress.trajectory_done();
+                return Ok(());
+            }
+            let claim_file = claim_path(&job.dir, t.index);
+            let claim = match try_claim(&claim_file).map_err(|source| CacheError::Io { path: claim_file, source })? {
+                ClaimOutcome::Claimed(c) => c,
+                ClaimOutcome::Busy(owner) => {
+                    busy.lock().expect("no panics while holding the lock").push((*t, owner));
+                    return Ok(());
                 }
-                let total = tr.stats.collisions;
-                progress.collisions(total.saturating_sub(last.load(Ordering::Relaxed)));
-                collisions.fetch_add(total, Ordering::Relaxed);
-                write_trajectory(&trajectory_path(&job.dir, t.index), &tr, id)?;
-                written.fetch_add(1, Ordering::Relaxed);
+            };
+            // finished by its previous owner between our look and our claim
+            if job.trajectory_state(t.index) != TrajectoryState::Pending {
+                by_others.fetch_add(1, Ordering::Relaxed);
+                progress.trajectory_done();
+                return Ok(());
             }
-            Err(e) => {
-                let msg = e.to_string();
-                let text = format!("seed = {}\nerror = {:?}\n", t.seed, msg);
-                let p = cache::failure_path(&job.dir, t.index);
-                crate::atomic::write_bytes_atomic(&p, text.as_bytes()).map_err(|source| CacheError::Io { path: p, source })?;
-                failures.lock().expect("no panics while holding the lock").push((t.job, t.index, msg));
+            let last = AtomicU64::new(0);
+            let cb = |done: u64| {
+                let prev = last.swap(done, Ordering::Relaxed);
+                progress.collisions(done.saturating_sub(prev));
+                claim.heartbeat();
+            };
+            let id = TrajectoryId { index: t.index, seed: t.seed };
+            let result = if job.final_velocities {
+                sim::dsmc::run_with_final_velocities(&job.spec, t.seed, &cb).map(|(tr, v)| (tr, Some(v)))
+            } else {
+                sim::run_trajectory(&job.spec, t.seed, &cb).map(|tr| (tr, None))
+            };
+            match result {
+                Ok((tr, velocities)) => {
+                    // the velocities first: the trajectory file marks the task done
+                    if let Some(v) = velocities {
+                        write_velocities(&velocities_path(&job.dir, t.index), &v, id)?;
+                    }
+                    let total = tr.stats.collisions;
+                    progress.collisions(total.saturating_sub(last.load(Ordering::Relaxed)));
+                    collisions.fetch_add(total, Ordering::Relaxed);
+                    write_trajectory(&trajectory_path(&job.dir, t.index), &tr, id)?;
+                    written.fetch_add(1, Ordering::Relaxed);
+                }
+                Err(e) => {
+                    let msg = e.to_string();
+                    let text = format!("seed = {}\nerror = {:?}\n", t.seed, msg);
+                    let p = cache::failure_path(&job.dir, t.index);
+                    crate::atomic::write_bytes_atomic(&p, text.as_bytes())
+                        .map_err(|source| CacheError::Io { path: p, source })?;
+                    failures.lock().expect("no panics while holding the lock").push((t.job, t.index, msg));
+                }
             }
+            drop(claim);
+            progress.trajectory_done();
+            Ok(())
+        })?;
+        let busy = busy.into_inner().expect("no panics while holding the lock");
+        if let Some((_, owner)) = busy.first() {
+            progress.waiting(busy.len(), owner);
+            std::thread::sleep(CLAIM_POLL);
         }
-        progress.trajectory_done();
-        Ok(())
-    })?;
+        left = busy.into_iter().map(|(t, _)| t).collect();
+    }
     let mut failures = failures.into_inner().expect("no panics while holding the lock");
     failures.sort_by_key(|f| (f.0, f.1));
-    Ok(Outcome { written: written.into_inner(), collisions: collisions.into_inner(), failures })
+    Ok(Outcome {
+        written: written.into_inner(),
+        collisions: collisions.into_inner(),
+        failures,
+        done_by_others: by_others.into_inner(),
+    })
 }
 
 #[cfg(test)]

@@ -9,7 +9,7 @@
 //!
 //! In CSV a null is an empty field.
 
-use crate::atomic::write_bytes_atomic;
+use crate::atomic::FileSet;
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -76,6 +76,14 @@ pub fn replicates_path(stem: &Path) -> PathBuf {
 }
 
 pub fn write_replicates(rows: &[ReplicateRow], stem: &Path) -> Result<PathBuf, TableError> {
+    let mut set = FileSet::new();
+    let path = stage_replicates(&mut set, rows, stem)?;
+    commit(set, &path)?;
+    Ok(path)
+}
+
+/// Stages the replicates table of `stem` in `set`.
+pub fn stage_replicates(set: &mut FileSet, rows: &[ReplicateRow], stem: &Path) -> Result<PathBuf, TableError> {
     let path = replicates_path(stem);
     let perr = |source| TableError::Polars { path: path.clone(), source };
     let mut df = DataFrame::new(
@@ -91,8 +99,13 @@ pub fn write_replicates(rows: &[ReplicateRow], stem: &Path) -> Result<PathBuf, T
     )
     .map_err(perr)?;
     let bytes = parquet_bytes(&mut df, &[]).map_err(perr)?;
-    write_bytes_atomic(&path, &bytes).map_err(|source| TableError::Io { path: path.clone(), source })?;
+    set.add(&path, &bytes).map_err(|source| TableError::Io { path: path.clone(), source })?;
     Ok(path)
+}
+
+/// Renames a staged set into place (`path` names it in an error).
+pub fn commit(set: FileSet, path: &Path) -> Result<Vec<PathBuf>, TableError> {
+    set.commit().map_err(|source| TableError::Io { path: path.to_path_buf(), source })
 }
 
 pub fn read_replicates(path: &Path) -> Result<Vec<ReplicateRow>, TableError> {
@@ -204,27 +217,42 @@ pub fn parquet_bytes(df: &mut DataFrame, metadata: &[(String, String)]) -> Polar
     Ok(buf)
 }
 
-/// Writes `<stem>.csv` and `<stem>.parquet`. Both are serialised in memory
-/// first, so an error leaves no file written; each file is then replaced
-/// atomically.
-pub fn write_csv_and_parquet(df: &mut DataFrame, stem: &Path) -> Result<[PathBuf; 2], TableError> {
+/// Stages `<stem>.csv` and `<stem>.parquet` in `set`. Both are serialised in memory first, so a
+/// serialisation error stages nothing.
+pub fn stage_csv_and_parquet(set: &mut FileSet, df: &mut DataFrame, stem: &Path) -> Result<[PathBuf; 2], TableError> {
     let csv_path = stem.with_extension("csv");
     let pq_path = stem.with_extension("parquet");
     let csv = csv_bytes(df).map_err(|source| TableError::Polars { path: csv_path.clone(), source })?;
     let pq = parquet_bytes(df, &[]).map_err(|source| TableError::Polars { path: pq_path.clone(), source })?;
-    write_bytes_atomic(&pq_path, &pq).map_err(|source| TableError::Io { path: pq_path.clone(), source })?;
-    write_bytes_atomic(&csv_path, &csv).map_err(|source| TableError::Io { path: csv_path.clone(), source })?;
+    set.add(&pq_path, &pq).map_err(|source| TableError::Io { path: pq_path.clone(), source })?;
+    set.add(&csv_path, &csv).map_err(|source| TableError::Io { path: csv_path.clone(), source })?;
     Ok([csv_path, pq_path])
 }
 
+/// Writes a theory table as `<stem>.{csv,parquet}`, both or neither ([`FileSet`]).
 pub fn write_theory(rows: &[TheoryRow], stem: &Path) -> Result<[PathBuf; 2], TableError> {
-    let mut df = theory_frame(rows).map_err(|source| TableError::Polars { path: stem.to_path_buf(), source })?;
-    write_csv_and_parquet(&mut df, stem)
+    let mut set = FileSet::new();
+    let paths = stage_theory(&mut set, rows, stem)?;
+    commit(set, stem)?;
+    Ok(paths)
 }
 
+pub fn stage_theory(set: &mut FileSet, rows: &[TheoryRow], stem: &Path) -> Result<[PathBuf; 2], TableError> {
+    let mut df = theory_frame(rows).map_err(|source| TableError::Polars { path: stem.to_path_buf(), source })?;
+    stage_csv_and_parquet(set, &mut df, stem)
+}
+
+/// Writes a reduced table as `<stem>.{csv,parquet}`, both or neither ([`FileSet`]).
 pub fn write_reduced(rows: &[ReducedRow], stem: &Path) -> Result<[PathBuf; 2], TableError> {
+    let mut set = FileSet::new();
+    let paths = stage_reduced(&mut set, rows, stem)?;
+    commit(set, stem)?;
+    Ok(paths)
+}
+
+pub fn stage_reduced(set: &mut FileSet, rows: &[ReducedRow], stem: &Path) -> Result<[PathBuf; 2], TableError> {
     let mut df = reduced_frame(rows).map_err(|source| TableError::Polars { path: stem.to_path_buf(), source })?;
-    write_csv_and_parquet(&mut df, stem)
+    stage_csv_and_parquet(set, &mut df, stem)
 }
 
 /// Reads a `.csv` (with the table's schema imposed) or `.parquet` file.

@@ -132,10 +132,7 @@ pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajectoryId, Checked
     let f64_col = |name: &str| -> Result<Vec<f64>, TableError> {
         let c = df.column(name).map_err(perr)?;
         let ca = c.f64().map_err(perr)?;
-        if ca.null_count() > 0 {
-            return Err(schema_err(name, "contains nulls".into()));
-        }
-        Ok(ca.into_no_null_iter().collect())
+        finite_values(path, name, &ca)
     };
     let time = f64_col("time")?;
     let collisions: Vec<u64> = {
@@ -169,11 +166,25 @@ pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajectoryId, Checked
         Some(_) => {
             return Err(schema_err(
                 META_TRAJECTORY_CHECKSUM,
-                "the trajectory does not match its checksum (corrupt file: delete it and rerun simulate)".into(),
+                "the trajectory does not match its checksum (a corrupt file)".into(),
             ));
         }
     };
     Ok((tr, id, checked))
+}
+
+/// The column's values, refused when one is null or not finite (no trajectory or velocity holds one).
+fn finite_values(path: &Path, name: &str, ca: &Float64Chunked) -> Result<Vec<f64>, TableError> {
+    let schema_err =
+        |column: &str, message: String| TableError::Schema { path: path.to_path_buf(), column: column.to_string(), message };
+    if ca.null_count() > 0 {
+        return Err(schema_err(name, "contains nulls".into()));
+    }
+    let v: Vec<f64> = ca.into_no_null_iter().collect();
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(i) => Err(schema_err(name, format!("row {i} holds {}, not a finite number", v[i]))),
+        None => Ok(v),
+    }
 }
 
 const META_CHECKSUM: &str = "usf.velocities_blake3";
@@ -226,10 +237,7 @@ pub fn read_velocities(path: &Path, expected: TrajectoryId) -> Result<Vec<[f64; 
     let df = reader.finish().map_err(perr)?;
     let col = |name: &str| -> Result<Vec<f64>, TableError> {
         let ca = df.column(name).map_err(perr)?.f64().map_err(perr)?.clone();
-        if ca.null_count() > 0 {
-            return Err(schema_err(name, "contains nulls".into()));
-        }
-        Ok(ca.into_no_null_iter().collect())
+        finite_values(path, name, &ca)
     };
     let v: Vec<[f64; 2]> = col("vx")?.into_iter().zip(col("vy")?).map(|(x, y)| [x, y]).collect();
     if velocities_checksum(&v) != checksum {

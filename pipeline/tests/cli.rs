@@ -173,18 +173,24 @@ runs = ["tt"]
 quantities = ["B22_s", "B22_s_norm", "B33_s_norm"]
 "#;
 
-#[test]
-fn simulate_resume_shard_and_reduce_on_dsmc() {
-    let d = Scratch::new("e2e");
+/// `figs/` in `d`: the tiny runs and two figures on them.
+fn tiny_figures(d: &Scratch) {
     std::fs::create_dir_all(d.path("figs")).unwrap();
     std::fs::write(d.path("figs/runs.toml"), TINY_RUNS).unwrap();
     std::fs::write(d.path("figs/fig1.toml"), TINY_FIG1).unwrap();
     std::fs::write(d.path("figs/fig5.toml"), TINY_FIG5).unwrap();
+}
+
+#[test]
+fn simulate_resume_shard_and_reduce_on_dsmc() {
+    let d = Scratch::new("e2e");
+    tiny_figures(&d);
     let common = ["--figures-dir", "figs", "--profile", "quick"];
 
     // Full run with 2 threads.
     let mut a = common.to_vec();
     a.extend(["--data", "full", "--threads", "2"]);
+    let a_args = a.clone();
     let out = run(SIMULATE, &a, &d.0);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let trajs: Vec<_> =
@@ -281,10 +287,151 @@ fn simulate_resume_shard_and_reduce_on_dsmc() {
             && err.contains(&a.strip_prefix(&d.0).unwrap().display().to_string()),
         "{err}"
     );
-    std::fs::write(a, saved).unwrap();
+    // Half a file: refused with the remedy.
+    std::fs::write(a, &saved[..saved.len() / 2]).unwrap();
+    let out = run(REDUCE, &r, &d.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("delete the file and rerun `simulate`"), "{err}");
+    // simulate checks what it finds cached: the half file and a foreign one are moved aside (kept)
+    // and simulated again, to the same bytes
+    let other = trajs.iter().find(|p| p.parent() == a.parent() && *p != a).unwrap();
+    let other_saved = std::fs::read(other).unwrap();
+    std::fs::copy(b, other).unwrap();
+    let out = run(SIMULATE, &a_args, &d.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert_eq!(err.matches("moved aside").count(), 2, "one line per file: {err}");
+    assert!(err.contains("2 to run") && err.contains("2 trajectories written"), "{err}");
+    assert_eq!(std::fs::read(a).unwrap(), saved, "re-simulated to the same bytes");
+    assert_eq!(std::fs::read(other).unwrap(), other_saved, "re-simulated to the same bytes");
+    let kept: Vec<_> = files_under(a.parent().unwrap())
+        .into_iter()
+        .filter(|p| p.file_name().unwrap().to_string_lossy().contains(".corrupt-"))
+        .collect();
+    assert_eq!(kept.len(), 2, "moved aside, never deleted: {kept:?}");
+    assert!(kept.iter().any(|k| std::fs::read(k).unwrap() == saved[..saved.len() / 2]));
+    for k in kept {
+        std::fs::remove_file(k).unwrap();
+    }
+
+    // An edited manifest is refused by reduce and by simulate; a deleted one is rewritten by simulate.
+    let manifest = a.parent().unwrap().join("manifest.toml");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    let seed_line = text.lines().find(|l| l.starts_with("base_seed")).unwrap().to_string();
+    std::fs::write(&manifest, text.replace(&seed_line, "base_seed = 424242")).unwrap();
+    let out = run(REDUCE, &r, &d.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("different run"), "{err}");
+    assert_eq!(err.matches("different run").count(), 1, "the message once: {err}");
+    let out = run(SIMULATE, &a_args, &d.0);
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("different run"));
+    std::fs::remove_file(&manifest).unwrap();
+    let out = run(REDUCE, &r, &d.0);
+    assert!(!out.status.success() && String::from_utf8_lossy(&out.stderr).contains("manifest"));
+    let out = run(SIMULATE, &a_args, &d.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(std::fs::read_to_string(&manifest).unwrap(), text, "simulate rewrites the same manifest");
+    let out = run(REDUCE, &r, &d.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 
     std::fs::remove_file(&trajs[0]).unwrap();
     let out = run(REDUCE, &r, &d.0);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("missing"), "{err}");
+}
+
+/// Fresh data roots written by processes started together: every trajectory exactly once in
+/// all, and the same bytes as one process alone.
+#[test]
+fn concurrent_runs_and_shards_split_the_work_and_agree_with_one_run() {
+    let d = Scratch::new("concurrent");
+    tiny_figures(&d);
+    let args = |data: &str, extra: &[&str]| -> Vec<String> {
+        let mut v: Vec<String> = ["--figures-dir", "figs", "--profile", "quick", "--threads", "1", "--data", data, "--quiet"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        v.extend(extra.iter().map(|s| s.to_string()));
+        v
+    };
+    let out = run(SIMULATE, &args("single", &[]).iter().map(String::as_str).collect::<Vec<_>>(), &d.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let single = files_under(&d.path("single/runs"));
+    assert_eq!(single.iter().filter(|p| p.extension().is_some_and(|e| e == "parquet")).count(), 11);
+    let written = |err: &str| -> u64 {
+        err.lines().find_map(|l| l.strip_prefix("simulate: ")?.split_once(" trajectories written")?.0.parse().ok()).unwrap_or(0)
+    };
+    for attempt in 0..4 {
+        for extra in [[].as_slice(), &["--shard"]] {
+            let data = format!("try{attempt}-{}", extra.len());
+            let pair: Vec<_> = (0..2)
+                .map(|k| {
+                    let shard = format!("{}/2", k + 1);
+                    let mut a = args(&data, &[]);
+                    if !extra.is_empty() {
+                        a.extend(["--shard".to_string(), shard]);
+                    }
+                    Command::new(SIMULATE)
+                        .args(&a)
+                        .current_dir(&d.0)
+                        .stderr(std::process::Stdio::piped())
+                        .stdout(std::process::Stdio::null())
+                        .spawn()
+                        .unwrap()
+                })
+                .collect();
+            let outs: Vec<_> = pair.into_iter().map(|c| c.wait_with_output().unwrap()).collect();
+            let mut total = 0;
+            for o in &outs {
+                let err = String::from_utf8_lossy(&o.stderr);
+                assert!(o.status.success(), "try {attempt} {extra:?}: {err}");
+                total += written(&err);
+            }
+            assert_eq!(total, 11, "try {attempt} {extra:?}: each trajectory simulated once in all");
+            let files = files_under(&d.path(&data).join("runs"));
+            assert_eq!(files.len(), single.len(), "no temporaries or claims left: {files:?}");
+            for (p, q) in single.iter().zip(&files) {
+                assert_eq!(p.strip_prefix(d.path("single")).unwrap(), q.strip_prefix(d.path(&data)).unwrap());
+                assert_eq!(std::fs::read(p).unwrap(), std::fs::read(q).unwrap(), "{q:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn failed_trajectories_give_a_nonzero_exit_with_the_count() {
+    let d = Scratch::new("collapse");
+    std::fs::create_dir_all(d.path("figs")).unwrap();
+    // alpha = 0.05 at density 0.5: inelastic collapse within a few hundred collisions
+    std::fs::write(
+        d.path("figs/runs.toml"),
+        TINY_RUNS
+            .replacen("engine = \"dsmc\"", "engine = \"edmd\"", 1)
+            .replacen("density = 0.02", "density = 0.5", 1)
+            .replacen("alpha = [0.7, 0.9]", "alpha = [0.05]", 1)
+            .replacen("trajectories = 4", "trajectories = 2", 1),
+    )
+    .unwrap();
+    std::fs::write(d.path("figs/fig1.toml"), TINY_FIG1).unwrap();
+    let args = ["--figures-dir", "figs", "--profile", "quick", "--data", "data", "--figures", "fig1"];
+    let out = run(SIMULATE, &args, &d.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("2 of 2 trajectories failed") && err.contains("inelastic collapse"), "{err}");
+    let out = run(SIMULATE, &args, &d.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "a rerun does not hide them: {err}");
+    assert!(err.contains("2 trajectories failed in an earlier run"), "{err}");
+}
+
+#[test]
+fn paper_check_refuses_an_empty_or_foreign_page() {
+    let d = Scratch::new("paper-check");
+    std::fs::write(d.path("hello.html"), "<html>hello</html>").unwrap();
+    for page in ["/dev/null", "hello.html"] {
+        let out = run(env!("CARGO_BIN_EXE_paper"), &["--check", page], &d.0);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{page}: {err}");
+        assert!(err.contains("not a page of this report") && err.contains("1 check failure"), "{page}: {err}");
+    }
 }

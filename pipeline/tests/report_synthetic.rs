@@ -227,6 +227,7 @@ fn fixture(name: &str) -> Fixture {
         profile: Profile::Quick,
         allow_missing: false,
         repo: dir.clone(),
+        timing_rows: None,
     };
     Fixture { dir, opts }
 }
@@ -424,4 +425,103 @@ fn a_template_error_names_the_line() {
     std::fs::write(&src, "# T\n\n{{tabel fig1}}\n").unwrap();
     let e = report::render(&Options { src, ..fx.opts.clone() }).err().expect("error").to_string();
     assert!(e.contains("unknown directive `tabel`"), "{e}");
+}
+
+/// `paper --check` on a page on disk: it must be what its inputs render to. Each forgery a hostile
+/// user tried fails, as does an empty or foreign page and another data root; appended timing
+/// records (a later stage's) do not.
+#[test]
+fn a_page_on_disk_must_be_what_its_inputs_render_to() {
+    use pipeline::report::check::check_against_inputs;
+    let fx = fixture("against");
+    let html = report::render(&fx.opts).unwrap().html;
+    let ok = |h: &str| check_against_inputs(h, &fx.dir, &fx.opts);
+    let sum = ok(&html).unwrap_or_else(|e| panic!("{}", e.join("\n")));
+    assert!(sum.by_kind["value"] > 300 && sum.data_uris >= 14, "{sum:?}");
+    let fails = |h: &str, what: &str| {
+        let e = ok(h).expect_err(what).join("\n");
+        assert!(e.contains("first difference") || e.contains("not a page"), "{what}: {e}");
+    };
+    fails("", "an empty page");
+    fails("<html>hello</html>", "a foreign page");
+    // a point moved inside an embedded figure: one base64 character of an SVG changed
+    let i = html.find("data:image/svg+xml;base64,").unwrap() + 40;
+    let c = if &html[i..=i] == "A" { "B" } else { "A" };
+    fails(&format!("{}{c}{}", &html[..i], &html[i + 1..]), "an embedded figure edited");
+    // the embedded CSV of the plotted data
+    let i = html.find("data:text/csv;base64,").unwrap() + 30;
+    let c = if &html[i..=i] == "A" { "B" } else { "A" };
+    fails(&format!("{}{c}{}", &html[..i], &html[i + 1..]), "the embedded CSV edited");
+    // a tagged number turned into plain text (its span removed, the text kept)
+    let open = html.find("<span class=\"num\" data-kind=\"value\"").unwrap();
+    let gt = open + html[open..].find('>').unwrap() + 1;
+    let close = gt + html[gt..].find("</span>").unwrap();
+    let plain = format!("{}{}{}", &html[..open], &html[gt..close], &html[close + 7..]);
+    fails(&plain, "a tagged number made plain text");
+    // a caption's text
+    let cap = html.find("Caption.").expect("a caption");
+    fails(&format!("{}Caption, N = 2000.{}", &html[..cap], &html[cap + 8..]), "a caption edited");
+    // another data root with other numbers
+    let other = fixture("against-other");
+    let p = other.opts.data.join("reduced/fig1.parquet");
+    let mut rows = table::read_reduced(&p).unwrap();
+    rows[0].value *= 1.01;
+    table::write_reduced(&rows, &p.with_extension("")).unwrap();
+    let e = check_against_inputs(&html, &fx.dir, &Options { data: other.opts.data.clone(), ..fx.opts.clone() }).unwrap_err();
+    assert!(e.join("\n").contains("first difference"), "{e:?}");
+    // a later stage appends its timing: the page still is what its records render to
+    let tsv = fx.opts.data.join("provenance/timings.tsv");
+    let mut t = std::fs::read_to_string(&tsv).unwrap();
+    t.push_str("paper-quick\t2.2\t0\n");
+    std::fs::write(&tsv, t).unwrap();
+    ok(&html).unwrap_or_else(|e| panic!("after an appended timing: {}", e.join("\n")));
+}
+
+/// Two `plot` runs into one directory at once: both succeed, leave no temporary, and the files
+/// are those of one run alone (each figure's set is staged under owned names, then renamed).
+#[test]
+fn concurrent_plots_into_one_directory_agree_with_one_plot() {
+    let fx = fixture("plots");
+    let plot = env!("CARGO_BIN_EXE_plot");
+    let args = |out: &str| -> Vec<String> {
+        ["--profile", "quick", "--no-png", "--data", "data", "--figures-dir", "figures", "--out", out]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    };
+    let out = std::process::Command::new(plot).args(args("single")).current_dir(&fx.dir).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let names = |d: &Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into()).collect();
+        v.sort();
+        v
+    };
+    let single = names(&fx.dir.join("single"));
+    assert_eq!(single.len(), 7 * 3, "{single:?}");
+    for attempt in 0..3 {
+        let out = format!("shared{attempt}");
+        let children: Vec<_> = (0..2)
+            .map(|_| {
+                std::process::Command::new(plot)
+                    .args(args(&out))
+                    .current_dir(&fx.dir)
+                    .stdout(std::process::Stdio::null())
+                    .stderr(std::process::Stdio::piped())
+                    .spawn()
+                    .unwrap()
+            })
+            .collect();
+        for c in children {
+            let o = c.wait_with_output().unwrap();
+            assert!(o.status.success(), "try {attempt}: {}", String::from_utf8_lossy(&o.stderr));
+        }
+        assert_eq!(names(&fx.dir.join(&out)), single, "try {attempt}: no temporary left");
+        for n in &single {
+            let (a, b) = (fx.dir.join("single").join(n), fx.dir.join(&out).join(n));
+            assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap(), "try {attempt}: {n}");
+        }
+    }
+    let bad = std::process::Command::new(plot).args(["--profile", "bogus"]).current_dir(&fx.dir).output().unwrap();
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(!bad.status.success() && err.contains("unknown profile") && err.contains("paper, quick"), "{err}");
 }

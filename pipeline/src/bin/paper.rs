@@ -1,7 +1,8 @@
 //! `paper`: renders the reproduction report from the pipeline's tables and figures, and checks it.
 //!
 //!     paper --out paper/build/index.html            # render, then check the written page
-//!     paper --check paper/build/index.html          # only check an existing page against the tables
+//!     paper --check paper/build/index.html          # check an existing page: it must be what its inputs
+//!                                                   # (--data, --figures-out, --profile ...) render to
 //!     paper --allow-missing --out /tmp/draft.html   # development: missing inputs become warning boxes
 //!
 //! Paths are relative to the repository root (run it from there, as `make paper` does).
@@ -39,16 +40,23 @@ struct Args {
     allow_missing: bool,
 }
 
-fn check(page: &std::path::Path) -> Result<()> {
+/// Checks the page at `page`: against a fresh render of its inputs (`against`), or, right after
+/// rendering it, by reading it back.
+fn check(page: &std::path::Path, against: Option<&Options>) -> Result<()> {
     let html = std::fs::read_to_string(page).with_context(|| format!("reading {}", page.display()))?;
     let dir = page.parent().unwrap_or(std::path::Path::new("."));
-    match report::check::check(&html, dir) {
+    let result = match against {
+        Some(opts) => report::check::check_against_inputs(&html, dir, opts),
+        None => report::check::check(&html, dir),
+    };
+    match result {
         Ok(s) => {
             let kinds: Vec<String> = s.by_kind.iter().map(|(k, n)| format!("{n} {k}")).collect();
             println!(
-                "paper: {} checked: {} bytes; {}; {} data URIs decoded; {} links resolved; no placeholder left",
+                "paper: {} checked: {} bytes{}; {}; {} data URIs decoded; {} links resolved; no placeholder left",
                 page.display(),
                 s.bytes,
+                if against.is_some() { ", identical to a fresh render of its inputs" } else { "" },
                 kinds.join(", "),
                 s.data_uris,
                 s.links
@@ -71,9 +79,6 @@ fn main() -> std::process::ExitCode {
 fn run() -> Result<()> {
     sim::sigpipe::restore_default();
     let a = Args::parse();
-    if let Some(p) = &a.check {
-        return check(p);
-    }
     let opts = Options {
         src: a.src,
         errata: a.errata,
@@ -83,7 +88,11 @@ fn run() -> Result<()> {
         profile: a.profile,
         allow_missing: a.allow_missing,
         repo: ".".into(),
+        timing_rows: None,
     };
+    if let Some(p) = &a.check {
+        return check(p, Some(&opts));
+    }
     let page = report::render(&opts)?;
     if let Some(dir) = a.out.parent() {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
@@ -101,5 +110,5 @@ fn run() -> Result<()> {
         // a draft with missing numbers cannot pass the full check; check what is there
         return Ok(());
     }
-    check(&a.out)
+    check(&a.out, None)
 }

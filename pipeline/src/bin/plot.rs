@@ -36,7 +36,7 @@ struct Args {
     out: PathBuf,
     /// Statistics profile that produced the tables, recorded in the caption files.
     #[arg(long)]
-    profile: Option<String>,
+    profile: Option<pipeline::config::Profile>,
     /// Write SVG, CSV and caption only (the PNG takes most of the time).
     #[arg(long)]
     no_png: bool,
@@ -73,7 +73,7 @@ fn run() -> Result<()> {
         }
         let tables = Tables::read(&theory, &reduced)?;
         let inputs: Vec<String> = tables.files.iter().map(|p| p.display().to_string()).collect();
-        let w = plot::write_figure(name, spec, &tables, &inputs, &args.out, args.profile.as_deref(), !args.no_png)?;
+        let w = plot::write_figure(name, spec, &tables, &inputs, &args.out, args.profile.map(|p| p.name()), !args.no_png)?;
         println!("{name}: {}", w.files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(" "));
         for r in &w.remarks {
             println!("  note: {r}");

@@ -91,8 +91,16 @@ fn run() -> Result<()> {
             }
             tables.push((s.name.clone(), predict(s)?));
         }
+        // ... and every table lands, or none (a full disk leaves the previous tables whole)
+        let mut set = pipeline::atomic::FileSet::new();
+        let mut lines = Vec::new();
         for (name, rows) in &tables {
-            write(&args.out, name, rows)?;
+            let [csv, pq] = table::stage_theory(&mut set, rows, &args.out.join(name))?;
+            lines.push(format!("predict: wrote {} rows to {} and {}", rows.len(), csv.display(), pq.display()));
+        }
+        table::commit(set, &args.out)?;
+        for l in lines {
+            eprintln!("{l}");
         }
     } else if let Some(alpha) = &args.alpha {
         let routes = if args.routes.is_empty() {

@@ -83,14 +83,16 @@ fn run() -> Result<()> {
         }
         outputs.push((fig, spec, rows, replicates, used));
     }
+    // every figure's table, replicates and metadata land together or not at all (a full disk
+    // leaves the previous set whole)
+    let mut set = pipeline::atomic::FileSet::new();
+    let mut lines = Vec::new();
+    let mut stale = Vec::new();
     for (fig, spec, rows, replicates, used) in &outputs {
         let stem = args.out.join(&spec.name);
-        // the replicates first: a reader checks them against the table's stderr
-        if !replicates.is_empty() {
-            let p = table::write_replicates(replicates, &stem)?;
-            eprintln!("reduce: {}: {} jackknife replicates -> {}", fig.name, replicates.len(), p.display());
-        }
-        let [csv, pq] = table::write_reduced(rows, &stem)?;
+        let replicates_file =
+            if replicates.is_empty() { None } else { Some(table::stage_replicates(&mut set, replicates, &stem)?) };
+        let [csv, pq] = table::stage_reduced(&mut set, rows, &stem)?;
         let meta = Meta {
             table: &spec.name,
             figure: &fig.name,
@@ -103,9 +105,20 @@ fn run() -> Result<()> {
         };
         let text = toml::to_string(&meta).context("serialising the reduce metadata")?;
         let meta_path = stem.with_extension("meta.toml");
-        pipeline::atomic::write_bytes_atomic(&meta_path, text.as_bytes())
-            .with_context(|| format!("writing {}", meta_path.display()))?;
-        eprintln!("reduce: {}: {} rows -> {}, {}", fig.name, rows.len(), csv.display(), pq.display());
+        set.add(&meta_path, text.as_bytes()).with_context(|| format!("writing {}", meta_path.display()))?;
+        match replicates_file {
+            Some(p) => lines.push(format!("reduce: {}: {} jackknife replicates -> {}", fig.name, replicates.len(), p.display())),
+            None => stale.push(table::replicates_path(&stem)),
+        }
+        lines.push(format!("reduce: {}: {} rows -> {}, {}", fig.name, rows.len(), csv.display(), pq.display()));
+    }
+    table::commit(set, &args.out)?;
+    for p in stale.iter().filter(|p| p.is_file()) {
+        // an earlier run's replicates would not belong to the new table
+        std::fs::remove_file(p).with_context(|| format!("removing {}", p.display()))?;
+    }
+    for l in lines {
+        eprintln!("{l}");
     }
     Ok(())
 }

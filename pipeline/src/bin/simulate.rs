@@ -16,7 +16,7 @@ use pipeline::cache::Shard;
 use pipeline::cli::{Selection, init_threads};
 use pipeline::config::Figures;
 use pipeline::simulate::{self, Progress};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
 /// Large arrays on transparent huge pages (faster for large systems; see `sim::huge_pages`).
@@ -49,6 +49,7 @@ struct Bar {
     trajectories: AtomicU64,
     total_trajectories: u64,
     last_ms: AtomicU64,
+    announced_wait: AtomicBool,
 }
 
 impl Bar {
@@ -78,6 +79,11 @@ impl Progress for Bar {
         self.trajectories.fetch_add(1, Ordering::Relaxed);
         self.refresh();
     }
+    fn waiting(&self, tasks: usize, owner: &str) {
+        if !self.announced_wait.swap(true, Ordering::Relaxed) {
+            self.pb.suspend(|| eprintln!("simulate: waiting for {tasks} trajectories another process is simulating ({owner})"));
+        }
+    }
 }
 
 fn main() -> std::process::ExitCode {
@@ -93,6 +99,16 @@ fn run() -> Result<()> {
     let chosen = figs.select(&sel)?;
     let runs = figs.runs_for(&chosen, args.sel.profile)?;
     let jobs = simulate::plan(&runs, &args.sel.data)?;
+    if !args.dry_run {
+        for q in simulate::verify_cached(&jobs, args.shard)? {
+            eprintln!(
+                "simulate: {}: {}; moved aside to {}, simulating it again",
+                q.path.display(),
+                q.reason,
+                q.moved_to.display()
+            );
+        }
+    }
     let (tasks, summary) = simulate::pending_tasks(&jobs, args.shard);
 
     eprintln!(
@@ -127,8 +143,12 @@ fn run() -> Result<()> {
             j.dir.display()
         );
     }
-    if args.dry_run || tasks.is_empty() {
+    if args.dry_run {
         return Ok(());
+    }
+    if tasks.is_empty() {
+        simulate::prepare_run_dirs(&jobs, &tasks)?;
+        return failed_earlier(summary.failed);
     }
 
     // Expected collisions: N/2 per collision per particle.
@@ -157,6 +177,7 @@ fn run() -> Result<()> {
         trajectories: AtomicU64::new(0),
         total_trajectories: tasks.len() as u64,
         last_ms: AtomicU64::new(0),
+        announced_wait: AtomicBool::new(false),
     };
     let out = simulate::execute(&jobs, &tasks, &bar)?;
     bar.pb.finish_and_clear();
@@ -172,8 +193,29 @@ fn run() -> Result<()> {
         // same results either way (sim::wide); it matters for the time only
         if sim::wide::available() { "AVX-512" } else { "portable" }
     );
+    if out.done_by_others > 0 {
+        eprintln!("simulate: {} trajectories were simulated by another process sharing the data root", out.done_by_others);
+    }
     for (j, i, msg) in &out.failures {
         eprintln!("  FAILED {} alpha {} trajectory {}: {}", jobs[*j].run, jobs[*j].alpha, i, msg);
+    }
+    if !out.failures.is_empty() {
+        anyhow::bail!(
+            "{} of {} trajectories failed in the engine (markers traj-NNNNN.failed.toml beside them; `reduce` reports them as n_failed); \
+             a failure is deterministic and is not retried",
+            out.failures.len(),
+            tasks.len()
+        );
+    }
+    failed_earlier(summary.failed)
+}
+
+/// Trajectories that failed in an earlier run make the selection incomplete: an error, as when they failed.
+fn failed_earlier(failed: u64) -> Result<()> {
+    if failed > 0 {
+        anyhow::bail!(
+            "{failed} trajectories failed in an earlier run (markers traj-NNNNN.failed.toml); `reduce` reports them as n_failed"
+        );
     }
     Ok(())
 }

@@ -111,11 +111,9 @@ impl PlotError {
     }
 }
 
-/// Writes `bytes` to `path` through a sibling temporary file, so that a reader never sees half a file.
+/// Writes `bytes` to `path` atomically ([`crate::atomic`]: an owned temporary, renamed into place).
 pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<(), PlotError> {
-    let tmp = path.with_extension(format!("{}.tmp", path.extension().and_then(|e| e.to_str()).unwrap_or("")));
-    std::fs::write(&tmp, bytes).map_err(|e| PlotError::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| PlotError::io(path, e))
+    crate::atomic::write_bytes_atomic(path, bytes).map_err(|e| PlotError::io(path, e))
 }
 
 /// The figure configs in `dir`: every `*.toml` with a `[plot]` table, by file stem, sorted.
@@ -176,22 +174,20 @@ pub fn write_figure(
     png: bool,
 ) -> Result<Written, PlotError> {
     let fig = resolve::resolve(name, spec, tables)?;
-    std::fs::create_dir_all(out).map_err(|e| PlotError::io(out, e))?;
-    let mut files = Vec::new();
+    // the figure's files land together or not at all; temporaries are owned, so concurrent
+    // runs into one directory never publish each other's half-written files
+    let mut set = crate::atomic::FileSet::new();
     let mut put = |ext: &str, bytes: &[u8]| -> Result<(), PlotError> {
         let p = out.join(format!("{name}.{ext}"));
-        write_atomic(&p, bytes)?;
-        files.push(p);
-        Ok(())
+        set.add(&p, bytes).map_err(|e| PlotError::io(&p, e))
     };
     put("svg", render::svg(&fig)?.as_bytes())?;
     put("csv", plotted::to_csv(&plotted::rows(&fig)).as_bytes())?;
     put("caption.md", caption::caption(spec, &fig, inputs, profile).as_bytes())?;
     if png {
         let (w, h, px) = render::raster(&fig)?;
-        let p = out.join(format!("{name}.png"));
-        render::write_png(&p, w, h, &px)?;
-        files.push(p);
+        put("png", &render::png_bytes(w, h, &px)?)?;
     }
+    let files = set.commit().map_err(|e| PlotError::io(out, e))?;
     Ok(Written { files, remarks: fig.remarks })
 }

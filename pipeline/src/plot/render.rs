@@ -599,17 +599,20 @@ pub fn downsample(src: &[u8], w: u32, h: u32, s: u32) -> Vec<u8> {
     out
 }
 
-/// Encodes RGB pixels as PNG at `path` (written through a temporary file).
+/// Encodes RGB pixels as PNG bytes (the encoder and settings plotters' bitmap backend uses).
+pub fn png_bytes(w: u32, h: u32, rgb: &[u8]) -> Result<Vec<u8>, PlotError> {
+    use image::ImageEncoder;
+    let mut out = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(rgb, w, h, image::ColorType::Rgb8)
+        .map_err(|e| PlotError::Draw(format!("encoding a {w}x{h} PNG: {e}")))?;
+    Ok(out)
+}
+
+/// Encodes RGB pixels as PNG at `path`, atomically.
 pub fn write_png(path: &std::path::Path, w: u32, h: u32, rgb: &[u8]) -> Result<(), PlotError> {
-    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("figure");
-    let tmp = path.with_file_name(format!(".{stem}.tmp.png"));
-    {
-        let area = BitMapBackend::new(&tmp, (w, h));
-        let mut area = area;
-        area.blit_bitmap((0, 0), (w, h), rgb).map_err(de)?;
-        area.present().map_err(de)?;
-    }
-    std::fs::rename(&tmp, path).map_err(|e| PlotError::io(path, e))
+    let bytes = png_bytes(w, h, rgb)?;
+    crate::atomic::write_bytes_atomic(path, &bytes).map_err(|e| PlotError::io(path, e))
 }
 
 #[cfg(test)]

@@ -3,6 +3,11 @@
 //! the file, every `data:` URI decodes, every local link resolves, no `{{` is left, and no
 //! untagged number hides in a data table. Written independently of the renderer: it parses the
 //! HTML text, not the renderer's structures.
+//!
+//! [`check_against_inputs`], what `paper --check` runs on a page on disk, adds the strongest test:
+//! the page must be, byte for byte, what the renderer makes of the inputs now. That catches an
+//! edit the read-back cannot see (a point moved inside an embedded figure, an edited caption, a
+//! tagged number turned into plain text) and an empty or foreign page.
 
 use super::base64;
 use super::compare::{self, Pairing, Score, same};
@@ -12,6 +17,8 @@ use super::verdicts::{significance_text, size_text};
 use crate::table::{self, ReducedRow, ReplicateRow, TheoryRow};
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
+
+use super::Options;
 
 #[derive(Debug, Default)]
 pub struct Summary {
@@ -446,6 +453,62 @@ pub fn check(html: &str, page_dir: &Path) -> Result<Summary, Vec<String>> {
     }
     errors.extend(untagged_numbers(html));
     if errors.is_empty() { Ok(sum) } else { Err(errors) }
+}
+
+/// Checks a page on disk against its inputs as `opts` names them: it must equal what
+/// [`super::render`] makes of them now (reading the timing records the page was built from), pass
+/// [`check`], and hold tagged numbers and figures.
+pub fn check_against_inputs(html: &str, page_dir: &Path, opts: &Options) -> Result<Summary, Vec<String>> {
+    let elements = tagged(html);
+    if elements.is_empty() {
+        return Err(vec![format!("not a page of this report: no tagged number in its {} bytes", html.len())]);
+    }
+    let timing_rows = match elements.iter().find(|e| e.attrs.get("kind").is_some_and(|k| k == "timing")) {
+        Some(e) => match e.attrs.get("rows").map(|r| r.parse::<usize>()) {
+            Some(Ok(n)) => Some(n),
+            _ => return Err(vec![format!("byte {}: a timing without a valid data-rows", e.offset)]),
+        },
+        None => None,
+    };
+    let fresh = super::render(&Options { timing_rows, allow_missing: false, ..opts.clone() })
+        .map_err(|e| vec![format!("cannot render the page from its inputs ({}): {e}", opts.data.display())])?;
+    if fresh.html != html {
+        return Err(vec![first_difference(html, &fresh.html)]);
+    }
+    let sum = check(html, page_dir)?;
+    if sum.by_kind.values().sum::<usize>() == 0 || sum.data_uris == 0 {
+        return Err(vec![format!(
+            "the page holds {:?} checked numbers and {} figures: nothing to check",
+            sum.by_kind, sum.data_uris
+        )]);
+    }
+    Ok(sum)
+}
+
+/// Where `page` first differs from `fresh`, with some text of each around it.
+fn first_difference(page: &str, fresh: &str) -> String {
+    let mut at = page.bytes().zip(fresh.bytes()).take_while(|(a, b)| a == b).count();
+    while !page.is_char_boundary(at) || !fresh.is_char_boundary(at) {
+        at -= 1;
+    }
+    let around = |s: &str| {
+        let mut lo = at.saturating_sub(60);
+        while !s.is_char_boundary(lo) {
+            lo -= 1;
+        }
+        let mut hi = (at + 60).min(s.len());
+        while !s.is_char_boundary(hi) {
+            hi += 1;
+        }
+        s[lo..hi].replace('\n', " ")
+    };
+    format!(
+        "the page is not what its inputs render to (page {} bytes, fresh render {} bytes); first difference at byte {at}:\n  page:  …{}…\n  fresh: …{}…",
+        page.len(),
+        fresh.len(),
+        around(page),
+        around(fresh)
+    )
 }
 
 #[cfg(test)]

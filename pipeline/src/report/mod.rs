@@ -52,6 +52,9 @@ pub struct Options {
     pub allow_missing: bool,
     /// The git checkout whose commit is recorded.
     pub repo: PathBuf,
+    /// Read only the first this many records of `timings.tsv` (re-rendering a page that was
+    /// built when the file had that many; later runs append to it). `None`: all of them.
+    pub timing_rows: Option<usize>,
 }
 
 impl Default for Options {
@@ -65,6 +68,7 @@ impl Default for Options {
             profile: Profile::Paper,
             allow_missing: false,
             repo: ".".into(),
+            timing_rows: None,
         }
     }
 }

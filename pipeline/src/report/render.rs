@@ -855,7 +855,20 @@ fn timings_path(opts: &Options) -> PathBuf {
 fn load_timings(ctx: &mut Ctx) -> Result<Option<Vec<provenance::Timing>>, ReportError> {
     let p = timings_path(ctx.opts);
     match std::fs::read_to_string(&p) {
-        Ok(t) => Ok(Some(provenance::parse_timings(&t).map_err(|e| ReportError::Input(format!("{}: {e}", p.display())))?)),
+        Ok(t) => {
+            let mut all = provenance::parse_timings(&t).map_err(|e| ReportError::Input(format!("{}: {e}", p.display())))?;
+            if let Some(rows) = ctx.opts.timing_rows {
+                if rows > all.len() {
+                    return Err(ReportError::Input(format!(
+                        "{}: the page was built from {rows} timing records, the file has {}",
+                        p.display(),
+                        all.len()
+                    )));
+                }
+                all.truncate(rows);
+            }
+            Ok(Some(all))
+        }
         Err(_) => {
             ctx.miss(format!("{}: stage timings — run the stages through `scripts/timed` (`make figures`)", p.display()));
             Ok(None)
