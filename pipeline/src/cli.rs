@@ -29,12 +29,27 @@ impl Selection {
     }
 }
 
+/// The most worker threads a stage accepts (a larger number is a typo, not a machine).
+pub const MAX_THREADS: usize = 1024;
+
 /// Sizes rayon's global pool; `None` keeps the default (all cores). Results never depend on it.
 pub fn init_threads(threads: Option<usize>) -> anyhow::Result<()> {
     if let Some(n) = threads {
+        if n == 0 || n > MAX_THREADS {
+            anyhow::bail!("--threads {n}: allowed: 1 to {MAX_THREADS} (default: all cores)");
+        }
         rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
     }
     Ok(())
+}
+
+/// A clap value parser for a tolerance: a finite number > 0.
+pub fn positive_finite(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        Ok(x) => Err(format!("{x} is not allowed: a finite number > 0")),
+        Err(e) => Err(format!("{s:?}: {e}: a finite number > 0")),
+    }
 }
 
 /// Runs a binary's body; an error is printed once, as `Error: <message>` and its causes, without a
@@ -65,6 +80,17 @@ pub fn error_text(e: &anyhow::Error) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tolerances_must_be_finite_and_positive_and_threads_bounded() {
+        assert_eq!(positive_finite("0.5"), Ok(0.5));
+        for bad in ["inf", "NaN", "0", "-1", "x", "1e999"] {
+            assert!(positive_finite(bad).unwrap_err().contains("finite number > 0"), "{bad}");
+        }
+        for bad in [0, MAX_THREADS + 1, 1_000_000_000] {
+            assert!(init_threads(Some(bad)).unwrap_err().to_string().contains("allowed: 1 to"), "{bad}");
+        }
+    }
 
     #[test]
     fn error_text_has_the_message_and_causes_and_no_backtrace() {

@@ -98,7 +98,7 @@ pub mod runs;
 #[cfg(test)]
 mod tests;
 
-pub use error::{ConfigError, key_at, parse_toml, parse_toml_str};
+pub use error::{ConfigError, MAX_CONFIG_BYTES, key_at, parse_toml, parse_toml_str, read_config_text};
 pub use figure::{FigureConfig, ReducedSpec, TheorySpec, TimeAxis};
 pub use grid::{GridSpec, RangeSpec, linspace};
 pub use runs::{RunDef, RunsFile};
@@ -157,6 +157,9 @@ impl Figures {
             .collect();
         paths.sort_by(|a, b| natural_key(a).cmp(&natural_key(b)));
         let figures = paths.iter().map(|p| FigureConfig::load(p, &runs)).collect::<Result<Vec<_>, _>>()?;
+        if figures.is_empty() {
+            return Err(ConfigError::missing(dir, "<figure configs>", "at least one figure config (*.toml beside runs.toml)"));
+        }
         Ok(Figures { dir: dir.to_path_buf(), runs, figures })
     }
 

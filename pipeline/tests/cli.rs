@@ -435,3 +435,76 @@ fn paper_check_refuses_an_empty_or_foreign_page() {
         assert!(err.contains("not a page of this report") && err.contains("1 check failure"), "{page}: {err}");
     }
 }
+
+/// Runs `bin` and kills it after `secs`: a hang is a test failure, not a stuck suite.
+fn run_bounded(bin: &str, args: &[&str], cwd: &Path, secs: u64) -> Output {
+    let mut child = Command::new(bin)
+        .args(args)
+        .current_dir(cwd)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed().as_secs() >= secs {
+            child.kill().unwrap();
+            panic!("{bin} {args:?} still running after {secs} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn bad_input_is_refused_quickly_with_the_file_key_or_range() {
+    let d = Scratch::new("bounded");
+    tiny_figures(&d);
+    let fifo = d.path("fifo.toml");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let big = d.path("big.toml");
+    std::fs::write(&big, "# padding\n".repeat(200_000)).unwrap();
+    let zero_dir = d.path("zero");
+    std::fs::create_dir_all(&zero_dir).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", zero_dir.join("runs.toml")).unwrap();
+    std::fs::create_dir_all(d.path("empty")).unwrap();
+    std::fs::copy(d.path("figs/runs.toml"), d.path("empty/runs.toml")).unwrap();
+    let sim = |extra: &[&str]| {
+        let mut a = vec!["--data", "data", "--dry-run"];
+        if !extra.contains(&"--profile") {
+            a.extend(["--profile", "quick"]);
+        }
+        a.extend_from_slice(extra);
+        a.into_iter().map(String::from).collect::<Vec<_>>()
+    };
+    let cases: Vec<(&str, Vec<String>, Vec<&str>)> = vec![
+        (PREDICT, vec!["--config".into(), fifo.display().to_string()], vec!["fifo.toml", "not a regular file"]),
+        (PREDICT, vec!["--config".into(), big.display().to_string()], vec!["big.toml", "at most 1048576 bytes"]),
+        (SIMULATE, sim(&["--figures-dir", "zero"]), vec!["runs.toml", "not a regular file"]),
+        (SIMULATE, sim(&["--figures-dir", "empty"]), vec!["empty", "at least one figure config"]),
+        (SIMULATE, sim(&["--figures-dir", "figs", "--threads", "1000000000"]), vec!["--threads", "allowed: 1 to 1024"]),
+        (SIMULATE, sim(&["--figures-dir", "figs", "--threads", "0"]), vec!["--threads", "allowed: 1 to 1024"]),
+        (SIMULATE, sim(&["--figures-dir", "figs", "--figures", "fig9"]), vec!["--figures", "fig1, fig5"]),
+        (SIMULATE, sim(&["--figures-dir", "figs", "--profile", "bogus"]), vec!["unknown profile", "paper, quick"]),
+        (
+            env!("CARGO_BIN_EXE_check-figures"),
+            vec!["--profile".into(), "quick".into(), "--curve-rtol".into(), "inf".into()],
+            vec!["--curve-rtol", "finite number > 0"],
+        ),
+        (
+            env!("CARGO_BIN_EXE_check-figures"),
+            vec!["--profile".into(), "quick".into(), "--z-max=-1".into()],
+            vec!["--z-max", "finite number > 0"],
+        ),
+    ];
+    for (bin, args, needles) in cases {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = run_bounded(bin, &a, &d.0, 20);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?} succeeded: {err}");
+        for n in needles {
+            assert!(err.contains(n), "{args:?}: `{n}` not in {err}");
+        }
+        assert!(!d.path("data").exists(), "{args:?}: nothing written");
+    }
+}

@@ -78,9 +78,7 @@ fn main() -> std::process::ExitCode {
 fn run() -> Result<()> {
     sim::sigpipe::restore_default();
     let args = Args::parse();
-    if let Some(n) = args.threads {
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
-    }
+    pipeline::cli::init_threads(args.threads)?;
     let alphas: Vec<f64> = parse_list(&args.alphas, "alpha")?;
     let mut windows: Vec<f64> = match &args.windows {
         Some(w) => parse_list(w, "window")?,

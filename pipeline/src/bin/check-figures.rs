@@ -48,13 +48,13 @@ struct Args {
     #[arg(long)]
     update: bool,
     /// Relative tolerance of theory curves.
-    #[arg(long, default_value_t = compare::CURVE_RTOL)]
+    #[arg(long, default_value_t = compare::CURVE_RTOL, value_parser = pipeline::cli::positive_finite)]
     curve_rtol: f64,
     /// Quick profile: relative tolerance of simulation points (default: exact equality).
-    #[arg(long)]
+    #[arg(long, value_parser = pipeline::cli::positive_finite)]
     point_rtol: Option<f64>,
     /// Paper profile: largest accepted |difference| / combined standard error.
-    #[arg(long, default_value_t = compare::Z_MAX)]
+    #[arg(long, default_value_t = compare::Z_MAX, value_parser = pipeline::cli::positive_finite)]
     z_max: f64,
     /// At most this many findings printed per figure.
     #[arg(long, default_value_t = 25)]

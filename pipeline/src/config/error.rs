@@ -51,11 +51,39 @@ impl ConfigError {
     }
 }
 
+/// The largest config file read (the real ones are a few kB).
+pub const MAX_CONFIG_BYTES: u64 = 1 << 20;
+
+/// A config file's text: only a regular file (a FIFO would block forever, `/dev/zero` never
+/// ends) of at most [`MAX_CONFIG_BYTES`].
+pub fn read_config_text(file: &Path) -> std::io::Result<String> {
+    use std::io::Read;
+    let meta = std::fs::metadata(file)?;
+    if !meta.is_file() {
+        return Err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file (a config is a TOML file)"));
+    }
+    let too_big = |n: u64| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("{n} bytes or more: a config holds at most {MAX_CONFIG_BYTES} bytes"),
+        )
+    };
+    if meta.len() > MAX_CONFIG_BYTES {
+        return Err(too_big(meta.len()));
+    }
+    let mut text = String::new();
+    std::fs::File::open(file)?.take(MAX_CONFIG_BYTES + 1).read_to_string(&mut text)?;
+    if text.len() as u64 > MAX_CONFIG_BYTES {
+        return Err(too_big(text.len() as u64));
+    }
+    Ok(text)
+}
+
 /// Reads and deserializes a TOML file, turning serde's error into one that
 /// names the dotted key (recovered from the error's span: the `[table]`
 /// header in force and the `key =` on the offending line).
 pub fn parse_toml<T: serde::de::DeserializeOwned>(file: &Path) -> Result<T, ConfigError> {
-    let text = std::fs::read_to_string(file).map_err(|source| ConfigError::Io { file: file.to_path_buf(), source })?;
+    let text = read_config_text(file).map_err(|source| ConfigError::Io { file: file.to_path_buf(), source })?;
     parse_toml_str(file, &text)
 }
 

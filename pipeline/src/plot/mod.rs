@@ -139,7 +139,7 @@ pub fn figure_configs(dir: &std::path::Path) -> Result<Vec<(String, std::path::P
 /// config's `[theory]` / `[reduced]` table, or the config's stem. A table that does not exist is
 /// left out (its series are then reported missing, or skipped if optional).
 pub fn figure_inputs(config: &std::path::Path, data: &std::path::Path) -> Result<(Vec<PathBuf>, Vec<PathBuf>), PlotError> {
-    let text = std::fs::read_to_string(config).map_err(|e| PlotError::io(config, e))?;
+    let text = crate::config::read_config_text(config).map_err(|e| PlotError::io(config, e))?;
     let table: toml::Table =
         text.parse().map_err(|e: toml::de::Error| PlotError::Spec { file: config.display().to_string(), msg: e.to_string() })?;
     let stem = config.file_stem().and_then(|s| s.to_str()).unwrap_or_default();

@@ -173,7 +173,7 @@ impl PlotSpec {
     /// simulate/reduce/predict stages and are not looked at here.
     pub fn from_config_file(path: &std::path::Path) -> Result<Option<Self>, PlotError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| PlotError::io(path, e))?;
+        let text = crate::config::read_config_text(path).map_err(|e| PlotError::io(path, e))?;
         let mut table: toml::Table =
             text.parse().map_err(|e: toml::de::Error| PlotError::Spec { file: file.clone(), msg: e.to_string() })?;
         match table.remove("plot") {
