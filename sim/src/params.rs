@@ -38,6 +38,44 @@ impl SystemParams {
     pub fn packing_fraction(&self) -> f64 {
         self.density * std::f64::consts::PI / 4.0
     }
+
+    /// Checks the system against what the engines can place and integrate, before anything is
+    /// allocated: N in [2, [`MAX_PARTICLES`]], a packing fraction in (0, [`MAX_PACKING_FRACTION`]],
+    /// alpha in (0, 1], a shear rate in [0, [`MAX_SHEAR_RATE`]] and a finite initial temperature > 0.
+    pub fn validate(&self) -> Result<(), SimError> {
+        if !(2..=MAX_PARTICLES).contains(&self.n_particles) {
+            return Err(bad("n_particles", self.n_particles, "an integer in [2, 10000000]"));
+        }
+        if !(self.density.is_finite() && self.density > 0.0 && self.packing_fraction() <= MAX_PACKING_FRACTION) {
+            return Err(bad(
+                "density",
+                self.density,
+                "a number in (0, 0.6366]: packing fraction at most 0.5, where random placement still succeeds",
+            ));
+        }
+        if !(self.alpha > 0.0 && self.alpha <= 1.0) {
+            return Err(bad("alpha", self.alpha, "a number in (0, 1]"));
+        }
+        if !(self.shear_rate.is_finite() && (0.0..=MAX_SHEAR_RATE).contains(&self.shear_rate)) {
+            return Err(bad("shear_rate", self.shear_rate, "a number in [0, 1e6] (T_s grows as its square)"));
+        }
+        if !(self.initial_temperature.is_finite() && self.initial_temperature > 0.0) {
+            return Err(bad("initial_temperature", self.initial_temperature, "a finite number > 0"));
+        }
+        Ok(())
+    }
+}
+
+/// The most disks a run may hold (memory: a few hundred bytes each in the engines).
+pub const MAX_PARTICLES: usize = 10_000_000;
+/// The densest packing a run may ask for: random sequential placement jams near 0.547.
+pub const MAX_PACKING_FRACTION: f64 = 0.5;
+/// The largest shear rate (in sqrt(T(0)/m)/sigma): T_s scales as its square, and beyond this the
+/// steady state's velocities and times leave the range where f64 event times are exact enough.
+pub const MAX_SHEAR_RATE: f64 = 1e6;
+
+fn bad(name: &'static str, value: impl ToString, allowed: &'static str) -> SimError {
+    SimError::InvalidParameter { name, value: value.to_string(), allowed }
 }
 
 /// When samples are taken during the measurement window.
@@ -69,25 +107,7 @@ pub struct RunSpec {
 impl RunSpec {
     /// Checks every parameter against its allowed range.
     pub fn validate(&self) -> Result<(), SimError> {
-        let s = &self.system;
-        fn bad(name: &'static str, value: impl ToString, allowed: &'static str) -> SimError {
-            SimError::InvalidParameter { name, value: value.to_string(), allowed }
-        }
-        if s.n_particles < 2 {
-            return Err(bad("n_particles", s.n_particles, "an integer >= 2"));
-        }
-        if !(s.density.is_finite() && s.density > 0.0) {
-            return Err(bad("density", s.density, "a finite number > 0"));
-        }
-        if !(s.alpha > 0.0 && s.alpha <= 1.0) {
-            return Err(bad("alpha", s.alpha, "a number in (0, 1]"));
-        }
-        if !(s.shear_rate.is_finite() && s.shear_rate >= 0.0) {
-            return Err(bad("shear_rate", s.shear_rate, "a finite number >= 0"));
-        }
-        if !(s.initial_temperature.is_finite() && s.initial_temperature > 0.0) {
-            return Err(bad("initial_temperature", s.initial_temperature, "a finite number > 0"));
-        }
+        self.system.validate()?;
         if !(self.transient_collisions_per_particle.is_finite() && self.transient_collisions_per_particle >= 0.0) {
             return Err(bad("transient_collisions_per_particle", self.transient_collisions_per_particle, "a finite number >= 0"));
         }

@@ -58,11 +58,11 @@ fn inelastic_collapse_is_reported() {
 }
 
 #[test]
-fn impossible_density_is_a_placement_error() {
+fn impossible_density_is_refused_before_placement() {
     let p = params(100, 1.2, 0.9, 0.0, 1.0);
     match System::new(&p, 1) {
-        Err(SimError::Placement { n, .. }) => assert_eq!(n, 100),
-        other => panic!("expected a placement error, got {:?}", other.err()),
+        Err(SimError::InvalidParameter { name, .. }) => assert_eq!(name, "density"),
+        other => panic!("expected the density refused, got {:?}", other.err()),
     }
     // dense but possible: falls back to a jittered lattice, no overlaps
     let s = System::new(&params(400, 0.6, 0.9, 0.0, 1.0), 1).unwrap();

@@ -58,6 +58,9 @@ fn parse() -> Result<Args, String> {
             other => return Err(format!("unknown argument `{other}`")),
         }
     }
+    if !(a.cpp.is_finite() && a.cpp > 0.0) {
+        return Err(format!("--collisions-per-particle {}: allowed: a finite number > 0", a.cpp));
+    }
     Ok(a)
 }
 

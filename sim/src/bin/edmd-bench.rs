@@ -130,6 +130,13 @@ struct Args {
     chunk: f64,
 }
 
+const USAGE: &str = "edmd-bench [--alpha 0.9] [--n 2000] [--collisions-per-particle 200] [--density 0.02] \
+[--shear-rate 6.32e-3] [--cell-width 5] [--queue calendar|tree] [--warmup 50] [--seed 1] [--rebase 20] \
+[--scan [--rounds 1]] [--portable]
+edmd-bench --latency
+edmd-bench --prefetch-ab A,B [--rounds 40] [--chunk 0.5] [--n ...]
+(the last line of output is one JSON object; see the module documentation)";
+
 fn parse() -> Result<Args, String> {
     let mut a = Args {
         alpha: 0.9,
@@ -152,6 +159,11 @@ fn parse() -> Result<Args, String> {
     let mut rounds_given = false;
     let mut it = std::env::args().skip(1);
     while let Some(k) = it.next() {
+        if k == "--help" || k == "-h" {
+            // the usage is the module doc's first paragraph of forms
+            println!("{}", USAGE);
+            std::process::exit(0);
+        }
         let flag = match k.as_str() {
             "--scan" => Some(&mut a.scan),
             "--portable" => Some(&mut a.portable),
@@ -201,6 +213,16 @@ fn parse() -> Result<Args, String> {
             }
             _ => return Err(format!("unknown argument {k}")),
         }
+    }
+    for (name, x, zero_ok) in
+        [("--collisions-per-particle", a.cpp, false), ("--warmup", a.warmup, true), ("--rebase", a.rebase, false)]
+    {
+        if !(x.is_finite() && (x > 0.0 || (zero_ok && x == 0.0))) {
+            return Err(format!("{name} {x}: allowed: a finite number {}", if zero_ok { ">= 0" } else { "> 0" }));
+        }
+    }
+    if a.queue != "calendar" && a.queue != "tree" {
+        return Err(format!("--queue {}: allowed: calendar, tree", a.queue));
     }
     if a.prefetch_ab.is_some() {
         if a.queue != "calendar" {

@@ -23,7 +23,20 @@ fn report(name: &str, ok: bool, what: String, failures: &mut u32) {
 
 fn main() {
     sim::sigpipe::restore_default();
-    let quick = std::env::args().any(|a| a == "--quick");
+    let mut quick = false;
+    for arg in std::env::args().skip(1) {
+        match arg.as_str() {
+            "--quick" => quick = true,
+            "-h" | "--help" => {
+                println!("edmd-stress [--quick]: stress checks of the EDMD engine (--quick: a hundredth of the collisions)");
+                return;
+            }
+            other => {
+                eprintln!("edmd-stress: unknown argument `{other}` (allowed: --quick, --help)");
+                std::process::exit(2);
+            }
+        }
+    }
     let scale: f64 = if quick { 0.01 } else { 1.0 };
     let mut fails = 0;
     let t_s = 0.0707; // near the steady temperature at alpha 0.9 (edmd-bench)

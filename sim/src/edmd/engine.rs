@@ -69,6 +69,21 @@ impl Default for Config {
     }
 }
 
+impl Config {
+    /// The numerics must be finite and positive (a cell narrower than the grid allows is widened).
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad =
+            |name, value: f64| SimError::InvalidParameter { name, value: value.to_string(), allowed: "a finite number > 0" };
+        if !(self.cell_width.is_finite() && self.cell_width > 0.0) {
+            return Err(bad("cell_width", self.cell_width));
+        }
+        if !(self.rebase_collisions_per_particle.is_finite() && self.rebase_collisions_per_particle > 0.0) {
+            return Err(bad("rebase_collisions_per_particle", self.rebase_collisions_per_particle));
+        }
+        Ok(())
+    }
+}
+
 /// Consecutive collisions of one disk, each within `RAPID_DT` (units
 /// sigma sqrt(m/T(0))) of the previous one, that are taken as inelastic
 /// collapse. In a collapse the intervals shrink geometrically and round-off
@@ -349,6 +364,8 @@ impl System<CalendarQueue> {
 
 impl<Q: EventQueue> System<Q> {
     pub fn with_config(params: &SystemParams, seed: u64, config: Config) -> Result<Self, SimError> {
+        params.validate()?;
+        config.validate()?;
         let n = params.n_particles;
         let l = params.box_side();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);

@@ -1,0 +1,136 @@
+//! The engines and the bench binaries against bad parameters: a typed error before anything is
+//! allocated, or a valid run; never a panic, an abort, a hang or an "internal engine error".
+
+use proptest::prelude::*;
+use sim::{Engine, RunSpec, SampleEvery, SimError, SystemParams};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+fn spec(engine: Engine, system: SystemParams) -> RunSpec {
+    RunSpec {
+        engine,
+        system,
+        transient_collisions_per_particle: 0.2,
+        measure_collisions_per_particle: 0.3,
+        sample_every: SampleEvery::CollisionsPerParticle(0.1),
+        collision_rate_factor: 1.0,
+    }
+}
+
+/// Numbers a hostile or careless user gives: specials, signs, zero, and ordinary magnitudes.
+fn any_number(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(f64::NAN),
+        Just(f64::INFINITY),
+        Just(f64::NEG_INFINITY),
+        Just(0.0),
+        Just(-1.0),
+        Just(1e300),
+        Just(hi),
+        lo..hi,
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    #[test]
+    fn a_bad_parameter_is_a_typed_error_and_a_good_one_runs(
+        n in prop_oneof![2usize..120, Just(0usize), Just(1usize), Just(100_000_000_000usize)],
+        density in any_number(1e-3, 0.6),
+        alpha in any_number(0.3, 1.0),
+        shear_rate in any_number(0.0, 0.05),
+        t0 in any_number(0.1, 2.0),
+        edmd in any::<bool>(),
+    ) {
+        let system = SystemParams { n_particles: n, density, alpha, shear_rate, initial_temperature: t0 };
+        let valid = system.validate().is_ok();
+        // what validate accepts is physically meaningful
+        if valid {
+            prop_assert!((2..=sim::params::MAX_PARTICLES).contains(&n));
+            prop_assert!(density > 0.0 && system.packing_fraction() <= sim::params::MAX_PACKING_FRACTION);
+            prop_assert!(alpha > 0.0 && alpha <= 1.0 && shear_rate.is_finite() && shear_rate >= 0.0 && t0.is_finite() && t0 > 0.0);
+        }
+        let engine = if edmd { Engine::Edmd } else { Engine::Dsmc };
+        let start = Instant::now();
+        let result = sim::run_trajectory(&spec(engine, system.clone()), 7, &|_| {});
+        prop_assert!(start.elapsed() < Duration::from_secs(20), "took {:?}", start.elapsed());
+        match result {
+            Ok(t) => {
+                prop_assert!(valid);
+                prop_assert!(t.samples.iter().all(|s| s.moments.temperature().is_finite()));
+            }
+            Err(SimError::InvalidParameter { .. }) => prop_assert!(!valid),
+            // small boxes may not be placeable, strong dissipation may collapse: physics, typed
+            Err(SimError::Placement { .. } | SimError::InelasticCollapse { .. }) => prop_assert!(valid),
+            Err(e @ SimError::Internal(_)) => prop_assert!(false, "{system:?}: {e}"),
+        }
+    }
+}
+
+#[test]
+fn the_limits_are_enforced_before_allocation() {
+    let ok = SystemParams { n_particles: 200, density: 0.02, alpha: 0.9, shear_rate: 6.32e-3, initial_temperature: 1.0 };
+    assert!(ok.validate().is_ok());
+    for (bad, name) in [
+        (SystemParams { density: 0.0, ..ok.clone() }, "density"),
+        (SystemParams { density: 0.64, ..ok.clone() }, "density"),
+        (SystemParams { n_particles: 100_000_000_000, ..ok.clone() }, "n_particles"),
+        (SystemParams { alpha: 1.5, ..ok.clone() }, "alpha"),
+        (SystemParams { alpha: f64::NAN, ..ok.clone() }, "alpha"),
+        (SystemParams { shear_rate: 1e300, ..ok.clone() }, "shear_rate"),
+        (SystemParams { initial_temperature: f64::INFINITY, ..ok.clone() }, "initial_temperature"),
+    ] {
+        // an allocation of 1e11 disks would abort the test process: reaching the assertion is the test
+        let e = sim::edmd::System::new(&bad, 1).err().expect("refused");
+        assert!(matches!(&e, SimError::InvalidParameter { name: n, .. } if *n == name), "{bad:?}: {e}");
+    }
+    let cfg = sim::edmd::Config { cell_width: f64::NAN, ..Default::default() };
+    assert!(matches!(
+        sim::edmd::System::<sim::edmd::queue::CalendarQueue>::with_config(&ok, 1, cfg),
+        Err(SimError::InvalidParameter { name: "cell_width", .. })
+    ));
+}
+
+fn bounded(bin: &str, args: &[&str]) -> Output {
+    let mut child =
+        Command::new(bin).args(args).stdout(std::process::Stdio::piped()).stderr(std::process::Stdio::piped()).spawn().unwrap();
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > Duration::from_secs(30) {
+            child.kill().unwrap();
+            panic!("{bin} {args:?} still running after 30 s");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn the_bench_binaries_have_help_and_clean_errors() {
+    let edmd = env!("CARGO_BIN_EXE_edmd-bench");
+    let dsmc = env!("CARGO_BIN_EXE_dsmc-bench");
+    let stress = env!("CARGO_BIN_EXE_edmd-stress");
+    for (bin, args) in [(edmd, ["--help"]), (dsmc, ["--help"]), (stress, ["--help"])] {
+        let out = bounded(bin, &args);
+        assert!(out.status.success() && String::from_utf8_lossy(&out.stdout).contains("--"), "{bin} --help");
+    }
+    for (bin, args, needle) in [
+        (edmd, vec!["--density", "0"], "density"),
+        (edmd, vec!["--alpha", "1.5"], "alpha"),
+        (edmd, vec!["--alpha", "NaN"], "alpha"),
+        (edmd, vec!["--n", "100000000000"], "n_particles"),
+        (edmd, vec!["--collisions-per-particle", "NaN"], "--collisions-per-particle"),
+        (edmd, vec!["--queue", "bogus"], "calendar, tree"),
+        (dsmc, vec!["--shear-rate", "1e300"], "shear_rate"),
+        (dsmc, vec!["--collisions-per-particle", "NaN"], "--collisions-per-particle"),
+        (stress, vec!["--bogus"], "unknown argument"),
+    ] {
+        let out = bounded(bin, &args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        let code = out.status.code();
+        assert!(matches!(code, Some(1) | Some(2)), "{bin} {args:?}: exit {code:?}: {err}");
+        assert!(err.contains(needle) && !err.contains("panicked") && !err.contains("internal engine error"), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}: no JSON on an error");
+    }
+}
