@@ -139,3 +139,31 @@ fn wide_and_portable_builds_agree_bit_for_bit() {
     assert_eq!((ta, ca, va), (tb, cb, vb));
     assert!(a == b, "states differ");
 }
+
+/// One oblique collision worked out by hand: disk 1 at speed 1 along x hits disk 2 at rest with
+/// impact parameter b. At contact r = r_1 - r_2 = -(sqrt(1 - b^2), b) (sigma = 1) and the
+/// impulse on 1 is (1 + alpha)/2 (-g.r) r, so the collisional transfer r (x) Delta v_1 is the
+/// rank-one tensor c r (x) r with c = (1 + alpha)/2 sqrt(1 - b^2): xx = c (1 - b^2),
+/// xy = c b sqrt(1 - b^2), yy = c b^2. Every component is checked on its own (a yy that summed
+/// r_x dv_x would give c (1 - b^2)).
+#[test]
+fn one_oblique_collision_has_the_hand_computed_velocities_and_virial() {
+    for (b, alpha) in [(0.5, 0.8), (0.8, 1.0), (0.3, 0.6)] {
+        let pos = [(5.0, 5.0), (8.0, 5.0 + b)];
+        let mut s: System = System::from_state(20.0, alpha, 0.0, &pos, &[[1.0, 0.0], [0.0, 0.0]], Config::default()).unwrap();
+        s.advance_to(2.9).unwrap();
+        assert_eq!(s.collisions(), 1, "b = {b}");
+        let w = s.take_virial();
+        let k = (1.0f64 - b * b).sqrt();
+        let c = 0.5 * (1.0 + alpha) * k;
+        let want = [c * k * k, c * b * k, c * b * b];
+        for (i, name) in ["xx", "xy", "yy"].iter().enumerate() {
+            assert!((w[i] - want[i]).abs() < 1e-12, "b = {b}, alpha = {alpha}: virial {name} = {} vs {}", w[i], want[i]);
+        }
+        // velocities: Delta v_1 = c (k, b) pointing from 2 to 1, i.e. -c (k, b) with r = -(k, b)
+        let st = s.state();
+        let dv = [-c * k, -c * b];
+        assert!((st[0].2 - (1.0 + dv[0])).abs() < 1e-12 && (st[0].3 - dv[1]).abs() < 1e-12, "b = {b}: {:?}", st[0]);
+        assert!((st[1].2 + dv[0]).abs() < 1e-12 && (st[1].3 + dv[1]).abs() < 1e-12, "b = {b}: {:?}", st[1]);
+    }
+}
