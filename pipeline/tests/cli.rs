@@ -508,3 +508,22 @@ fn bad_input_is_refused_quickly_with_the_file_key_or_range() {
         assert!(!d.path("data").exists(), "{args:?}: nothing written");
     }
 }
+
+#[test]
+fn simulate_into_a_log_prints_progress_lines() {
+    let d = Scratch::new("log");
+    tiny_figures(&d);
+    let args = ["--figures-dir", "figs", "--profile", "quick", "--data", "data", "--threads", "1", "--log-every", "0.001"];
+    let out = run(SIMULATE, &args, &d.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    let lines: Vec<&str> = err.lines().filter(|l| l.contains("collisions/s, ETA")).collect();
+    assert!(!lines.is_empty(), "stderr is a pipe here, so progress lines: {err}");
+    assert!(lines.iter().all(|l| l.contains("/11 trajectories") && l.contains(" %)")), "{lines:?}");
+    let mut q = args.to_vec();
+    q[5] = "quiet";
+    q.push("--quiet");
+    let quiet = run(SIMULATE, &q, &d.0);
+    let err = String::from_utf8_lossy(&quiet.stderr);
+    assert!(quiet.status.success() && err.contains("11 trajectories written") && !err.contains("ETA"), "--quiet: none: {err}");
+}

@@ -16,6 +16,7 @@ use pipeline::cache::Shard;
 use pipeline::cli::{Selection, init_threads};
 use pipeline::config::Figures;
 use pipeline::simulate::{self, Progress};
+use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -40,6 +41,10 @@ struct Args {
     /// Print the plan and exit.
     #[arg(long)]
     dry_run: bool,
+    /// When stderr is not a terminal (a log file, a cluster job's output), print a progress line
+    /// (done/total, rate, ETA) every this many seconds.
+    #[arg(long, default_value_t = 30.0, value_parser = pipeline::cli::positive_finite)]
+    log_every: f64,
 }
 
 struct Bar {
@@ -50,6 +55,10 @@ struct Bar {
     total_trajectories: u64,
     last_ms: AtomicU64,
     announced_wait: AtomicBool,
+    expected_collisions: f64,
+    /// Interval of plain progress lines (stderr not a terminal, not --quiet).
+    log_every_ms: Option<u64>,
+    last_line_ms: AtomicU64,
 }
 
 impl Bar {
@@ -65,6 +74,27 @@ impl Bar {
     }
 }
 
+impl Bar {
+    /// One line for a log: trajectories and collisions done of the total, the rate and the ETA.
+    fn log_line(&self, ms: u64) {
+        let secs = (ms as f64 / 1e3).max(1e-9);
+        let c = self.collisions.load(Ordering::Relaxed) as f64;
+        let rate = c / secs;
+        let left = (self.expected_collisions - c).max(0.0) / rate.max(1e-9);
+        eprintln!(
+            "simulate: {}/{} trajectories, {:.3e} of {:.3e} collisions ({:.1} %) in {:.0} s, {:.3e} collisions/s, ETA {:.0} s",
+            self.trajectories.load(Ordering::Relaxed),
+            self.total_trajectories,
+            c,
+            self.expected_collisions,
+            100.0 * c / self.expected_collisions.max(1.0),
+            secs,
+            rate,
+            left
+        );
+    }
+}
+
 impl Progress for Bar {
     fn collisions(&self, delta: u64) {
         self.collisions.fetch_add(delta, Ordering::Relaxed);
@@ -73,6 +103,12 @@ impl Progress for Bar {
         let last = self.last_ms.load(Ordering::Relaxed);
         if ms >= last + 250 && self.last_ms.compare_exchange(last, ms, Ordering::Relaxed, Ordering::Relaxed).is_ok() {
             self.refresh();
+        }
+        if let Some(every) = self.log_every_ms {
+            let last = self.last_line_ms.load(Ordering::Relaxed);
+            if ms >= last + every && self.last_line_ms.compare_exchange(last, ms, Ordering::Relaxed, Ordering::Relaxed).is_ok() {
+                self.log_line(ms);
+            }
         }
     }
     fn trajectory_done(&self) {
@@ -178,6 +214,9 @@ fn run() -> Result<()> {
         total_trajectories: tasks.len() as u64,
         last_ms: AtomicU64::new(0),
         announced_wait: AtomicBool::new(false),
+        expected_collisions: expected,
+        log_every_ms: (!args.quiet && !std::io::stderr().is_terminal()).then_some((args.log_every * 1e3) as u64),
+        last_line_ms: AtomicU64::new(0),
     };
     let out = simulate::execute(&jobs, &tasks, &bar)?;
     bar.pb.finish_and_clear();
