@@ -64,10 +64,19 @@ pub fn run_main(body: impl FnOnce() -> anyhow::Result<()>) -> std::process::Exit
     }
 }
 
-/// The text [`run_main`] prints for `e`: the message, then each cause on its own line.
+/// The text [`run_main`] prints for `e`: the message, then each cause on its own line, except a
+/// cause the message above it already spells out (`{path}: {source}` errors), so that nothing is
+/// printed twice.
 pub fn error_text(e: &anyhow::Error) -> String {
     let mut s = format!("Error: {e}");
-    let causes: Vec<String> = e.chain().skip(1).map(|c| c.to_string()).collect();
+    let mut above = e.to_string();
+    let mut causes: Vec<String> = Vec::new();
+    for c in e.chain().skip(1).map(|c| c.to_string()) {
+        if !above.contains(&c) {
+            causes.push(c.clone());
+        }
+        above = c;
+    }
     if !causes.is_empty() {
         s.push_str("\n\nCaused by:");
         for (i, c) in causes.iter().enumerate() {
@@ -97,5 +106,16 @@ mod tests {
         let e = anyhow::Error::from(std::io::Error::other("disk full")).context("writing fig1.csv");
         let t = error_text(&e);
         assert_eq!(t, "Error: writing fig1.csv\n\nCaused by:\n    0: disk full");
+    }
+
+    #[test]
+    fn a_cause_the_message_already_holds_is_not_repeated() {
+        let io = std::io::Error::other("No space left on device (os error 28)");
+        let e = anyhow::Error::from(crate::table::TableError::Io { path: "out/fig5.csv".into(), source: io });
+        assert_eq!(error_text(&e), "Error: out/fig5.csv: No space left on device (os error 28)");
+        let e = e.context("reducing fig5");
+        let t = error_text(&e);
+        assert_eq!(t.matches("No space left").count(), 1, "{t}");
+        assert!(t.starts_with("Error: reducing fig5\n\nCaused by:\n    0: out/fig5.csv: No space"), "{t}");
     }
 }

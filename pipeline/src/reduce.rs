@@ -73,7 +73,7 @@ pub enum ReduceError {
     )]
     Measured { run: String, alpha: f64, quantity: String },
     // the causes are part of the message (not `#[source]`), so that it is printed once
-    #[error("run `{run}`, alpha = {alpha}: {error} (rerun `simulate`: it rewrites a missing manifest and refuses an edited one)")]
+    #[error("run `{run}`, alpha = {alpha}: {error} (a deleted manifest is rewritten by rerunning `simulate`)")]
     Manifest { run: String, alpha: f64, error: crate::cache::CacheError },
     #[error("{error}; delete the file and rerun `simulate`")]
     Unreadable { error: TableError },

@@ -248,6 +248,7 @@ impl Progress for Silent {
 pub struct Quarantined {
     pub path: PathBuf,
     pub moved_to: PathBuf,
+    /// What is wrong, starting with the file's path.
     pub reason: String,
 }
 
@@ -268,11 +269,17 @@ pub fn verify_cached(jobs: &[Job], shard: Shard) -> Result<Vec<Quarantined>, Exe
             let job = &jobs[j];
             let traj = trajectory_path(&job.dir, index);
             let want = TrajectoryId { index, seed: trajectory_seed(job.base_seed, job.alpha, index) };
+            // each reason names the file
             let reason = match read_trajectory(&traj) {
                 Err(e) => Some(e.to_string()),
-                Ok((_, id, _)) if id != want => {
-                    Some(format!("holds trajectory {} (seed {}), not {} (seed {})", id.index, id.seed, want.index, want.seed))
-                }
+                Ok((_, id, _)) if id != want => Some(format!(
+                    "{}: holds trajectory {} (seed {}), not {} (seed {})",
+                    traj.display(),
+                    id.index,
+                    id.seed,
+                    want.index,
+                    want.seed
+                )),
                 Ok(_) if job.final_velocities => {
                     read_velocities(&velocities_path(&job.dir, index), want).err().map(|e| e.to_string())
                 }

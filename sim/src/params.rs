@@ -74,8 +74,9 @@ pub const MAX_PACKING_FRACTION: f64 = 0.5;
 /// steady state's velocities and times leave the range where f64 event times are exact enough.
 pub const MAX_SHEAR_RATE: f64 = 1e6;
 
-fn bad(name: &'static str, value: impl ToString, allowed: &'static str) -> SimError {
-    SimError::InvalidParameter { name, value: value.to_string(), allowed }
+/// `value` in Rust's shortest round-trip form (1e300, not 301 digits).
+fn bad(name: &'static str, value: impl std::fmt::Debug, allowed: &'static str) -> SimError {
+    SimError::InvalidParameter { name, value: format!("{value:?}"), allowed }
 }
 
 /// When samples are taken during the measurement window.
