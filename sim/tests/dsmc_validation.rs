@@ -282,16 +282,15 @@ fn collision_rate_factor_scaling() {
 
 /// The AVX-512 build of the hot loop (`sim::wide`) gives the portable
 /// build's trajectory bit for bit (every sample's moments, the times, the
-/// counts), over a sheared run with rebases and rescalings. On a CPU without
-/// AVX-512 both runs are portable and the test says so.
+/// counts), over a sheared run with rebases and rescalings. Ignored where the
+/// CPU building and running the tests lacks AVX-512 (`cfg(host_avx512)`, set by `build.rs`).
 #[test]
+#[cfg_attr(not(host_avx512), ignore = "this CPU lacks the AVX-512 features of sim::wide: nothing to compare")]
 fn wide_and_portable_builds_agree_bit_for_bit() {
+    assert!(sim::wide::available(), "built on a CPU with AVX-512, run on one without: rebuild");
     let s = spec(500, 0.8, 0.02, 1.0, 40.0, 40.0, SampleEvery::CollisionsPerParticle(2.0));
     let wide = sim::dsmc::run(&s, 17, &|_| {}).unwrap();
     let portable = sim::dsmc::run_portable(&s, 17, &|_| {}).unwrap();
-    if !sim::wide::available() {
-        eprintln!("this CPU lacks the AVX-512 features of sim::wide: compared the portable build with itself");
-    }
     assert_eq!(wide.samples.len(), portable.samples.len());
     assert!(wide.samples.len() > 10);
     assert_eq!(format!("{:?}", wide.stats), format!("{:?}", portable.stats));

@@ -114,11 +114,12 @@ fn time_sampling_hits_the_requested_times() {
 
 /// The AVX-512 build of the event loop (`sim::wide`) follows the portable
 /// build bit for bit: same positions, velocities, time, collision count and
-/// virial, on a sheared inelastic run through several strain remaps. On a
-/// CPU without AVX-512 both systems run the portable build and the test says
-/// so (it then checks nothing about the wide build).
+/// virial, on a sheared inelastic run through several strain remaps. Ignored where
+/// the CPU lacks AVX-512 (`cfg(host_avx512)`, set by `build.rs`).
 #[test]
+#[cfg_attr(not(host_avx512), ignore = "this CPU lacks the AVX-512 features of sim::wide: nothing to compare")]
 fn wide_and_portable_builds_agree_bit_for_bit() {
+    assert!(sim::wide::available(), "built on a CPU with AVX-512, run on one without: rebuild");
     let params = sim::SystemParams { n_particles: 400, density: 0.05, alpha: 0.85, shear_rate: 0.05, initial_temperature: 1.0 };
     let run = |wide: bool| {
         let mut s: System = System::with_config(&params, 5, Config { wide, ..Config::default() }).unwrap();
@@ -131,9 +132,7 @@ fn wide_and_portable_builds_agree_bit_for_bit() {
     let (wide_ran, a, ta, ca, va) = run(true);
     let (portable_ran, b, tb, cb, vb) = run(false);
     assert!(!portable_ran);
-    if !wide_ran {
-        eprintln!("this CPU lacks the AVX-512 features of sim::wide: compared the portable build with itself");
-    }
+    assert!(wide_ran);
     // a remap every unit strain: the run spans several
     assert!(f64::from_bits(ta) * params.shear_rate > 2.0, "strain {}", f64::from_bits(ta) * params.shear_rate);
     assert_eq!((ta, ca, va), (tb, cb, vb));

@@ -48,8 +48,7 @@ fn homogeneous_cooling_follows_haff() {
     // the dimensionless rate from the paper's expression, d = 2, Gamma(1) = 1
     let zeta_tilde = 2f64.sqrt() * PI.sqrt() * (1.0 - alpha * alpha) / 2.0;
     let zeta0 = chi(dens) * zeta_tilde * 2f64.sqrt() * dens; // T = 1
-    let direct = chi(dens) * PI.sqrt() * (1.0 - alpha * alpha) * dens;
-    assert!((zeta0 / direct - 1.0).abs() < 1e-14, "two routes to zeta");
+    let zeta_boltzmann = zeta0 / chi(dens);
     let t_end = 6.0 / zeta0; // T falls to ~1/16
     let (mut sxy, mut sxx, mut sx, mut sy, mut m) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for seed in 0..4 {
@@ -72,9 +71,14 @@ fn homogeneous_cooling_follows_haff() {
     println!(
         "Haff: zeta0 measured {measured:.6}, Enskog-Maxwell {zeta0:.6} ({:+.2}%), Boltzmann {:.6}",
         100.0 * (measured / zeta0 - 1.0),
-        zeta0 / chi(dens)
+        zeta_boltzmann
     );
-    assert!((measured / zeta0 - 1.0).abs() < 0.03);
+    // the two hypotheses are 2.5 % apart (chi - 1 at n = 0.02): within half of that of Enskog, and
+    // so at least that far from Boltzmann (the Sonine correction 1 + 3 a2/16, a2 ~ -0.027 at
+    // alpha = 0.9 in d = 2, lowers the rate by about 0.5 %)
+    let half_gap = 0.5 * (chi(dens) - 1.0);
+    assert!((measured / zeta0 - 1.0).abs() < half_gap, "{measured} vs Enskog {zeta0}");
+    assert!((measured / zeta_boltzmann - 1.0).abs() > half_gap, "{measured} vs Boltzmann {zeta_boltzmann}");
 }
 
 /// Test 3: at alpha = 1 under shear, dE/dt = -a L^2 (P_xy^kin + P_xy^coll):

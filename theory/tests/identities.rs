@@ -38,10 +38,13 @@ fn c1j_identities_phivchi() {
             let c = p.c();
             let (_, pxy, pyy) = p.steady();
             let want = [-1.0, -1.0, -pxy / 2.0, -pyy / 2.0];
+            // the exact route holds them exactly; the paper's O(eps^2) route holds C11, C12, C14
+            // exactly and C13 = -Pxy/2 through O(eps^2), its truncation order (Pxy is O(eps))
+            let eps3 = (1.0 - a * a).powf(1.5);
             for j in 0..4 {
-                if route == Route::Exact {
-                    assert!((c[(0, j)] - want[j]).abs() < 1e-12, "alpha {a} C1{} = {} vs {}", j + 1, c[(0, j)], want[j]);
-                }
+                let dev = (c[(0, j)] - want[j]).abs();
+                let tol = if route == Route::Paper && j == 2 { 0.12 * eps3 } else { 1e-12 };
+                assert!(dev < tol, "{route:?} alpha {a} C1{} = {} vs {} (tolerance {tol:e})", j + 1, c[(0, j)], want[j]);
             }
         }
     }
