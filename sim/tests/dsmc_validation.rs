@@ -68,9 +68,12 @@ fn grad_steady_state_satisfies_its_balance_equations() {
         let beta = 0.5 * (1.0 + alpha) * (1.0 - (1.0 - alpha) / 4.0);
         let ss = grad_steady_state(alpha, 0.02, 6.32e-3);
         let a = 0.02f64.recip() * 6.32e-3 / (2.0 * ss.temperature).sqrt();
-        assert!((zeta + a * ss.pxy).abs() < 1e-12);
-        assert!(((beta * z + zeta) * ss.pxy + a * ss.pyy).abs() < 1e-12);
+        // yy, then xy, then energy with the xy balance's P_xy (P_xy = -zeta/a by definition
+        // would make the energy balance hold whatever a is)
         assert!(((beta * z + zeta) * ss.pyy - beta * z).abs() < 1e-12);
+        let pxy_from_xy = -a * ss.pyy / (beta * z + zeta);
+        assert!((zeta + a * pxy_from_xy).abs() < 1e-12, "a_s closes the energy balance");
+        assert!((ss.pxy - pxy_from_xy).abs() < 1e-12);
     }
 }
 

@@ -234,17 +234,23 @@ fn lagged_covariance_of_ar1_is_rho_to_the_lag() {
     let mut r = rng(10);
     // Two components: x AR(1), y = x at the previous step + noise, so that
     // C_xy(l) = <x(t+l) y(t)> = rho^(l+1) and C_yx(l) = rho^|l-1|.
-    let per: Vec<_> = (0..200)
+    // many short windows, as in the simulations: deviations taken about each window's own mean
+    // instead of the ensemble mean would bias C(l) low by about Var(window mean), which must
+    // exceed the tolerance by far for the test to see it
+    let (trajectories, window) = (4000, 101);
+    let per: Vec<_> = (0..trajectories)
         .map(|_| {
-            let x = ar1(&mut r, rho, 2000, 1.5, 1.0);
+            let x = ar1(&mut r, rho, window, 1.5, 1.0);
             let rows: Vec<[f64; 2]> = (1..x.len()).map(|t| [x[t], x[t - 1]]).collect();
             lc.accumulate(&rows).unwrap()
         })
         .collect();
     let c = lc.estimate(&pool(&per).unwrap());
-    let n = 200.0 * 2000.0;
+    let n = (trajectories * (window - 1)) as f64;
     let tau = (1.0 + rho) / (1.0 - rho);
     let tol = 5.0 * (2.0 * tau / n).sqrt();
+    let own_mean_bias = ar1_var_of_mean(rho, window - 1);
+    assert!(own_mean_bias > 2.0 * tol, "bias {own_mean_bias} against tolerance {tol}");
     for (l, cl) in c.iter().enumerate() {
         let l = l as i32;
         assert!((cl[0] - rho.powi(l)).abs() < tol, "C_xx({l}) = {}", cl[0]);

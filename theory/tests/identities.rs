@@ -240,8 +240,15 @@ fn steady_state_and_md_units() {
         let th = Theory::new();
         let d = th.exact(a);
         let st = &d.steady;
-        // energy balance (2a/d) P_xy = -zeta
-        assert!((st.a.re * st.pxy.re + st.zeta.re).abs() < 1e-14);
+        // the stationary Grad moment equations (ceq1-ceq3, d = 2), not the definition of P_xy:
+        // yy: (beta z + zeta) P_yy = beta z; xy: (beta z + zeta) P_xy + a P_yy = 0, whose P_xy
+        // must then close the energy balance zeta + a P_xy = 0 (a check of a_s), and equal
+        // the printed P_xy = -zeta/a
+        let (z, beta, zeta, aa, pyy) = (st.z.re, st.beta.re, st.zeta.re, st.a.re, st.pyy.re);
+        assert!(((beta * z + zeta) * pyy - beta * z).abs() < 1e-13, "yy balance at alpha {a}");
+        let pxy_from_xy = -aa * pyy / (beta * z + zeta);
+        assert!((zeta + aa * pxy_from_xy).abs() < 1e-13, "energy balance at alpha {a}");
+        assert!((st.pxy.re - pxy_from_xy).abs() < 1e-13);
         let t = steady_temperature(a, &cond).unwrap();
         let ts = time_scale(a, &cond).unwrap();
         // v_s = a / (n sigma a_s), T = v_s^2/2, time scale = v_s n
