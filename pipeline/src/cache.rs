@@ -329,6 +329,23 @@ mod tests {
         let mut s = spec(0.8);
         s.system.shear_rate = f64::from_bits(s.system.shear_rate.to_bits() + 1);
         assert_ne!(k, run_key(&s, 7, 1), "shear rate ulp");
+        // every other field the engine reads
+        let mut s = spec(0.8);
+        s.engine = Engine::Dsmc;
+        let dsmc = run_key(&s, 7, 1);
+        assert_ne!(k, dsmc, "engine");
+        s.collision_rate_factor = 1.0251;
+        assert_ne!(dsmc, run_key(&s, 7, 1), "the DSMC collision-rate factor");
+        for change in [
+            |s: &mut RunSpec| s.system.density = 0.03,
+            |s: &mut RunSpec| s.system.initial_temperature = 0.03,
+            |s: &mut RunSpec| s.transient_collisions_per_particle = 51.0,
+            |s: &mut RunSpec| s.measure_collisions_per_particle = 61.0,
+        ] {
+            let mut s = spec(0.8);
+            change(&mut s);
+            assert_ne!(k, run_key(&s, 7, 1), "{s:?}");
+        }
     }
 
     #[test]

@@ -525,3 +525,68 @@ fn concurrent_plots_into_one_directory_agree_with_one_plot() {
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(!bad.status.success() && err.contains("unknown profile") && err.contains("paper, quick"), "{err}");
 }
+
+/// `check-figures` end to end: fresh figures equal to the references pass; a moved point fails
+/// with the figure named and an overlay written; an SVG-only change fails in the quick profile;
+/// a moved point within its error bar passes the paper profile's z-score rule and one far
+/// outside fails; `--update` is the only way a reference changes.
+#[test]
+fn check_figures_passes_equal_figures_and_names_what_moved() {
+    let fx = fixture("checkfig");
+    let plot = env!("CARGO_BIN_EXE_plot");
+    let check = env!("CARGO_BIN_EXE_check-figures");
+    let run = |bin: &str, args: &[&str]| std::process::Command::new(bin).args(args).current_dir(&fx.dir).output().unwrap();
+    let out = run(plot, &["--profile", "quick", "--no-png", "--data", "data", "--figures-dir", "figures", "--out", "fresh"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let cf = |profile: &str, extra: &[&str]| {
+        let mut a = vec!["--profile", profile, "--fresh", "fresh", "--reference", "ref", "--figures-dir", "figures"];
+        a.extend_from_slice(extra);
+        run(check, &a)
+    };
+    let text = |o: &std::process::Output| format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    let o = cf("quick", &[]);
+    assert!(!o.status.success() && text(&o).contains("no reference"), "{}", text(&o));
+    let o = cf("quick", &["--update"]);
+    assert!(o.status.success() && text(&o).contains("created"), "{}", text(&o));
+    let o = cf("quick", &[]);
+    assert!(o.status.success() && text(&o).matches("ok   fig").count() == 7, "{}", text(&o));
+
+    // one plotted point moved by 1e-9 relative: the quick profile compares points exactly
+    let csv = fx.dir.join("fresh/fig1.csv");
+    let saved = std::fs::read_to_string(&csv).unwrap();
+    let mut lines: Vec<String> = saved.lines().map(String::from).collect();
+    let i = lines.iter().position(|l| l.starts_with("a/md:")).expect("an MD point");
+    let mut f: Vec<String> = lines[i].split(',').map(String::from).collect();
+    let y: f64 = f[2].parse().unwrap();
+    let yerr: f64 = f[3].parse().unwrap();
+    f[2] = format!("{}", y * (1.0 + 1e-9));
+    lines[i] = f.join(",");
+    std::fs::write(&csv, lines.join("\n") + "\n").unwrap();
+    let o = cf("quick", &[]);
+    assert!(!o.status.success() && text(&o).contains("FAIL fig1") && text(&o).contains("1 of 7 figures differ"), "{}", text(&o));
+    assert!(fx.dir.join("fresh/diff/fig1.overlay.png").is_file(), "an overlay of what moved");
+    // the paper profile's rule: within its error bar passes, 10 error bars off fails
+    std::fs::create_dir_all(fx.dir.join("ref/paper")).unwrap();
+    for e in std::fs::read_dir(fx.dir.join("ref/quick")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "csv") {
+            std::fs::copy(&p, fx.dir.join("ref/paper").join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    assert!(cf("paper", &[]).status.success(), "a 1e-9 move is well inside the error bar");
+    f[2] = format!("{}", y + 10.0 * yerr);
+    lines[i] = f.join(",");
+    std::fs::write(&csv, lines.join("\n") + "\n").unwrap();
+    let o = cf("paper", &[]);
+    assert!(!o.status.success() && text(&o).contains("FAIL fig1"), "{}", text(&o));
+    std::fs::write(&csv, &saved).unwrap();
+
+    // the same data with another SVG: a style or layout change, caught in the quick profile
+    let svg = fx.dir.join("fresh/fig2.svg");
+    let s = std::fs::read_to_string(&svg).unwrap();
+    std::fs::write(&svg, s.replacen("</svg>", "<!-- restyled --></svg>", 1)).unwrap();
+    let o = cf("quick", &[]);
+    assert!(!o.status.success() && text(&o).contains("style or layout change"), "{}", text(&o));
+    let reference = std::fs::read(fx.dir.join("ref/quick/fig2.svg")).unwrap();
+    assert_ne!(reference, std::fs::read(&svg).unwrap(), "a failing check changes no reference");
+}
