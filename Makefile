@@ -23,7 +23,7 @@ FIGOUT  := figures/out/$(PROFILE)
 endif
 TIMED   := TIMINGS=$(DATA)/provenance/timings.tsv scripts/timed
 
-.PHONY: all help build figures test unit-tests check-figures update-figure-references \
+.PHONY: all help build figures test unit-tests check-figures update-figure-references mutants \
         paper stress bench bench-error fmt-check
 
 all: figures
@@ -38,6 +38,7 @@ help:
 	@echo "make bench                            engine throughput benchmarks"
 	@echo "make bench-error                      standard error against CPU time, both engines"
 	@echo "make fmt-check                        the code is as cargo fmt leaves it (rustfmt.toml)"
+	@echo "make mutants [MUTANTS_FLAGS=...]      mutation testing of the physics kernels (cargo-mutants; hours)"
 
 # --all-targets builds the tests too, with the same feature set as `cargo test`,
 # so `make figures` and `make test` share every compiled artifact.
@@ -76,6 +77,18 @@ bench:
 
 # Skipped, not failed, where rustfmt is not installed (a toolchain without
 # the component); CI runs it before the tests.
+# Mutation testing of the physics kernels (cargo-mutants, installed on first use under $(TOOLS);
+# settings in .cargo/mutants.toml). All of them: about 3700 mutants, a day on 2 cores; narrow with
+# MUTANTS_FILES=stats/src/pooled.rs and MUTANTS_FLAGS='-F collision_impulse'. Results in
+# mutants.out/ (caught.txt, missed.txt, timeout.txt, unviable.txt).
+TOOLS ?= $(HOME)/.cache/usf-repro/tools
+MUTANTS_VERSION := 27.1.0
+MUTANTS_FILES ?= theory/src/**/*.rs stats/src/**/*.rs sim/src/edmd/collision.rs sim/src/edmd/geometry.rs \
+    sim/src/observables.rs sim/src/dsmc/*.rs
+mutants:
+	@test -x $(TOOLS)/bin/cargo-mutants || $(CARGO) install --locked cargo-mutants --version $(MUTANTS_VERSION) --root $(TOOLS)
+	PATH="$(TOOLS)/bin:$$PATH" $(CARGO) mutants $(foreach f,$(MUTANTS_FILES),-f '$(f)') $(MUTANTS_FLAGS)
+
 fmt-check:
 	@if $(CARGO) fmt --version >/dev/null 2>&1; then $(CARGO) fmt --all --check && echo "fmt-check: ok"; \
 	else echo "fmt-check: rustfmt is not installed (rustup component add rustfmt), skipped"; fi
