@@ -50,22 +50,13 @@ pub fn write_atomic<F>(dest: &Path, write: F) -> io::Result<()>
 where
     F: FnOnce(&mut File) -> io::Result<()>,
 {
-    if let Some(dir) = dest.parent().filter(|d| !d.as_os_str().is_empty()) {
-        fs::create_dir_all(dir)?;
-    }
-    let tmp = temp_path_for(dest);
-    let result = (|| {
-        let mut f = File::create(&tmp)?;
+    let mut one = FileSet::new();
+    one.add_with(dest, |tmp| {
+        let mut f = File::create(tmp)?;
         write(&mut f)?;
-        f.flush()?;
-        f.sync_all()?;
-        drop(f);
-        fs::rename(&tmp, dest)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
+        f.flush()
+    })?;
+    one.commit().map(drop)
 }
 
 /// Atomic write of a byte buffer.
@@ -91,11 +82,7 @@ impl FileSet {
 
     /// Stages `bytes` for `dest` (creating its directory).
     pub fn add(&mut self, dest: &Path, bytes: &[u8]) -> io::Result<()> {
-        self.add_with(dest, |tmp| {
-            let mut f = File::create(tmp)?;
-            f.write_all(bytes)?;
-            f.flush()
-        })
+        self.add_with(dest, |tmp| fs::write(tmp, bytes))
     }
 
     /// Stages `dest` by letting `write` create the file at the temporary path it is given.
@@ -112,18 +99,11 @@ impl FileSet {
 
     /// Renames every staged file into place; returns the destinations.
     pub fn commit(mut self) -> io::Result<Vec<PathBuf>> {
-        let staged = std::mem::take(&mut self.staged);
-        let mut done = Vec::new();
-        for (i, (tmp, dest)) in staged.iter().enumerate() {
-            if let Err(e) = fs::rename(tmp, dest) {
-                for (t, _) in &staged[i..] {
-                    let _ = fs::remove_file(t);
-                }
-                return Err(io::Error::new(e.kind(), format!("{}: {e}", dest.display())));
-            }
-            done.push(dest.clone());
+        for (tmp, dest) in &self.staged {
+            // on an error, drop removes the temporaries not yet renamed
+            fs::rename(tmp, dest)?;
         }
-        Ok(done)
+        Ok(std::mem::take(&mut self.staged).into_iter().map(|(_, dest)| dest).collect())
     }
 }
 

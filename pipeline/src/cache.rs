@@ -225,14 +225,15 @@ pub fn failure_path(dir: &Path, index: u64) -> PathBuf {
 pub fn ensure_manifest(dir: &Path, manifest: &Manifest) -> Result<(), CacheError> {
     let path = dir.join(MANIFEST);
     if path.exists() {
-        let old = read_manifest(dir)?;
-        if !old.same_run(manifest) {
-            return Err(CacheError::Mismatch { path });
-        }
-        return Ok(());
+        return check_manifest(dir, manifest);
     }
     let text = toml::to_string(manifest).map_err(|e| CacheError::Manifest { path: path.clone(), message: e.to_string() })?;
     write_bytes_atomic(&path, text.as_bytes()).map_err(|source| CacheError::Io { path, source })
+}
+
+/// Checks that `dir`'s manifest exists and describes the same run as `manifest`.
+pub fn check_manifest(dir: &Path, manifest: &Manifest) -> Result<(), CacheError> {
+    if read_manifest(dir)?.same_run(manifest) { Ok(()) } else { Err(CacheError::Mismatch { path: dir.join(MANIFEST) }) }
 }
 
 pub fn read_manifest(dir: &Path) -> Result<Manifest, CacheError> {

@@ -24,13 +24,21 @@ pub fn claim_path(dir: &Path, index: u64) -> PathBuf {
 }
 
 /// This host's name (`/proc/sys/kernel/hostname`, else `/etc/hostname`).
-pub fn host_name() -> String {
-    ["/proc/sys/kernel/hostname", "/etc/hostname"]
-        .iter()
-        .find_map(|p| fs::read_to_string(p).ok())
-        .map(|s| s.trim().to_string())
-        .filter(|s| !s.is_empty())
-        .unwrap_or_else(|| "unknown-host".into())
+pub fn host_name() -> &'static str {
+    static HOST: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    HOST.get_or_init(|| {
+        ["/proc/sys/kernel/hostname", "/etc/hostname"]
+            .iter()
+            .find_map(|p| fs::read_to_string(p).ok())
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty())
+            .unwrap_or_else(|| "unknown-host".into())
+    })
+}
+
+/// A claim's text on one line (for messages).
+fn owner_text(path: &Path) -> String {
+    fs::read_to_string(path).unwrap_or_default().split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 /// A held claim; dropping it removes the file.
@@ -58,9 +66,8 @@ pub fn try_claim(path: &Path) -> io::Result<ClaimOutcome> {
                 return Ok(ClaimOutcome::Claimed(Claim { path: path.to_path_buf(), touched: Instant::now().into() }));
             }
             Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {
-                let owner = fs::read_to_string(path).unwrap_or_default();
-                if !owner_gone(path, &owner) {
-                    return Ok(ClaimOutcome::Busy(owner.split_whitespace().collect::<Vec<_>>().join(" ")));
+                if !owner_gone(path, &fs::read_to_string(path).unwrap_or_default()) {
+                    return Ok(ClaimOutcome::Busy(owner_text(path)));
                 }
                 match fs::remove_file(path) {
                     Ok(()) => {}
@@ -72,7 +79,7 @@ pub fn try_claim(path: &Path) -> io::Result<ClaimOutcome> {
         }
     }
     // someone else took over the stale claim between our removal and our creation
-    Ok(ClaimOutcome::Busy(fs::read_to_string(path).unwrap_or_default().split_whitespace().collect::<Vec<_>>().join(" ")))
+    Ok(ClaimOutcome::Busy(owner_text(path)))
 }
 
 /// Whether the claim at `path`, whose text is `owner`, has lost its owner.

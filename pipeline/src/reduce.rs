@@ -188,15 +188,11 @@ pub fn reduce_job(job: &Job, run: &RunDef, threshold: f64, allow_partial: bool) 
     }
     // the directory's manifest must describe this run (an edited or deleted one is not trusted)
     if !done.is_empty() {
-        let manifest =
-            crate::cache::read_manifest(&job.dir).map_err(|error| ReduceError::Manifest { run: name.clone(), alpha, error })?;
-        if !manifest.same_run(&job.manifest) {
-            return Err(ReduceError::Manifest {
-                run: name,
-                alpha,
-                error: crate::cache::CacheError::Mismatch { path: job.dir.join(crate::cache::MANIFEST) },
-            });
-        }
+        crate::cache::check_manifest(&job.dir, &job.manifest).map_err(|error| ReduceError::Manifest {
+            run: name.clone(),
+            alpha,
+            error,
+        })?;
     }
     let dt = match job.spec.sample_every {
         SampleEvery::Time(dt) => dt,

@@ -28,7 +28,6 @@ use crate::units::{BOLTZMANN_COLLISIONS_PER_S, enskog_chi_disks, packing_fractio
 use rayon::prelude::*;
 use sim::{Engine, RunSpec, SampleEvery, SystemParams};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 use theory::{Conditions, Quantity, Route};
 use thiserror::Error;
@@ -263,7 +262,7 @@ pub fn verify_cached(jobs: &[Job], shard: Shard) -> Result<Vec<Quarantined>, Exe
         .flat_map(|(j, job)| (0..job.trajectories).filter(move |&i| shard.contains(i)).map(move |i| (j, i)))
         .filter(|&(j, i)| jobs[j].trajectory_state(i) == TrajectoryState::Done)
         .collect();
-    let bad: Vec<(PathBuf, Vec<PathBuf>, String)> = cached
+    let bad: Vec<(usize, u64, String)> = cached
         .par_iter()
         .filter_map(|&(j, index)| {
             let job = &jobs[j];
@@ -285,30 +284,32 @@ pub fn verify_cached(jobs: &[Job], shard: Shard) -> Result<Vec<Quarantined>, Exe
                 }
                 Ok(_) => None,
             };
-            let mut files = vec![traj.clone()];
-            if job.final_velocities {
-                files.push(velocities_path(&job.dir, index));
-            }
-            reason.map(|r| (traj, files, r))
+            reason.map(|r| (j, index, r))
         })
         .collect();
     let stamp = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs());
     let mut out = Vec::new();
-    for (path, files, reason) in bad {
-        let mut moved_to = path.clone();
-        for f in files {
-            let to = f.with_file_name(format!("{}.corrupt-{stamp}", f.file_name().and_then(|n| n.to_str()).unwrap_or("file")));
-            match std::fs::rename(&f, &to) {
-                Ok(()) if f == path => moved_to = to,
-                Ok(()) => {}
-                // moved by another process checking the same file, or a missing velocity file
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(source) => return Err(CacheError::Io { path: f, source }.into()),
-            }
+    for (j, index, reason) in bad {
+        let (job, path) = (&jobs[j], trajectory_path(&jobs[j].dir, index));
+        let moved_to = set_aside(&path, stamp)?;
+        if job.final_velocities {
+            set_aside(&velocities_path(&job.dir, index), stamp)?;
         }
         out.push(Quarantined { path, moved_to, reason });
     }
     Ok(out)
+}
+
+/// Renames `file` to `<name>.corrupt-<stamp>` beside it; a file already gone (moved by another
+/// process checking the same cache, or a velocity file never written) is no error.
+fn set_aside(file: &Path, stamp: u64) -> Result<PathBuf, ExecuteError> {
+    let name = file.file_name().and_then(|n| n.to_str()).unwrap_or("file");
+    let to = file.with_file_name(format!("{name}.corrupt-{stamp}"));
+    match std::fs::rename(file, &to) {
+        Ok(()) => Ok(to),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(to),
+        Err(source) => Err(CacheError::Io { path: file.to_path_buf(), source }.into()),
+    }
 }
 
 /// Writes (or checks) the manifest of every planned run whose directory exists or has work,
@@ -339,86 +340,99 @@ const CLAIM_POLL: std::time::Duration = std::time::Duration::from_millis(500);
 /// split the work.
 pub fn execute(jobs: &[Job], tasks: &[Task], progress: &dyn Progress) -> Result<Outcome, ExecuteError> {
     prepare_run_dirs(jobs, tasks)?;
-    let failures = Mutex::new(Vec::new());
-    let written = AtomicU64::new(0);
-    let collisions = AtomicU64::new(0);
-    let by_others = AtomicU64::new(0);
+    let mut out = Outcome::default();
     let mut left: Vec<Task> = tasks.to_vec();
     while !left.is_empty() {
-        let busy = Mutex::new(Vec::new());
-        left.par_iter().try_for_each(|t| -> Result<(), ExecuteError> {
-            let job = &jobs[t.job];
-            if job.trajectory_state(t.index) != TrajectoryState::Pending {
-                by_others.fetch_add(1, Ordering::Relaxed);
-                progress.trajectory_done();
-                return Ok(());
-            }
-            let claim_file = claim_path(&job.dir, t.index);
-            let claim = match try_claim(&claim_file).map_err(|source| CacheError::Io { path: claim_file, source })? {
-                ClaimOutcome::Claimed(c) => c,
-                ClaimOutcome::Busy(owner) => {
-                    busy.lock().expect("no panics while holding the lock").push((*t, owner));
-                    return Ok(());
+        let pass: Vec<(Task, TaskOutcome)> =
+            left.par_iter().map(|t| run_task(&jobs[t.job], t, progress).map(|o| (*t, o))).collect::<Result<_, _>>()?;
+        let mut busy = Vec::new();
+        for (t, o) in pass {
+            match o {
+                TaskOutcome::Written { collisions } => {
+                    out.written += 1;
+                    out.collisions += collisions;
                 }
-            };
-            // finished by its previous owner between our look and our claim
-            if job.trajectory_state(t.index) != TrajectoryState::Pending {
-                by_others.fetch_add(1, Ordering::Relaxed);
-                progress.trajectory_done();
-                return Ok(());
+                TaskOutcome::Failed(msg) => out.failures.push((t.job, t.index, msg)),
+                TaskOutcome::DoneByOther => out.done_by_others += 1,
+                TaskOutcome::Busy(owner) => busy.push((t, owner)),
             }
-            let last = AtomicU64::new(0);
-            let cb = |done: u64| {
-                let prev = last.swap(done, Ordering::Relaxed);
-                progress.collisions(done.saturating_sub(prev));
-                claim.heartbeat();
-            };
-            let id = TrajectoryId { index: t.index, seed: t.seed };
-            let result = if job.final_velocities {
-                sim::dsmc::run_with_final_velocities(&job.spec, t.seed, &cb).map(|(tr, v)| (tr, Some(v)))
-            } else {
-                sim::run_trajectory(&job.spec, t.seed, &cb).map(|tr| (tr, None))
-            };
-            match result {
-                Ok((tr, velocities)) => {
-                    // the velocities first: the trajectory file marks the task done
-                    if let Some(v) = velocities {
-                        write_velocities(&velocities_path(&job.dir, t.index), &v, id)?;
-                    }
-                    let total = tr.stats.collisions;
-                    progress.collisions(total.saturating_sub(last.load(Ordering::Relaxed)));
-                    collisions.fetch_add(total, Ordering::Relaxed);
-                    write_trajectory(&trajectory_path(&job.dir, t.index), &tr, id)?;
-                    written.fetch_add(1, Ordering::Relaxed);
-                }
-                Err(e) => {
-                    let msg = e.to_string();
-                    let text = format!("seed = {}\nerror = {:?}\n", t.seed, msg);
-                    let p = cache::failure_path(&job.dir, t.index);
-                    crate::atomic::write_bytes_atomic(&p, text.as_bytes())
-                        .map_err(|source| CacheError::Io { path: p, source })?;
-                    failures.lock().expect("no panics while holding the lock").push((t.job, t.index, msg));
-                }
-            }
-            drop(claim);
-            progress.trajectory_done();
-            Ok(())
-        })?;
-        let busy = busy.into_inner().expect("no panics while holding the lock");
+        }
         if let Some((_, owner)) = busy.first() {
             progress.waiting(busy.len(), owner);
             std::thread::sleep(CLAIM_POLL);
         }
         left = busy.into_iter().map(|(t, _)| t).collect();
     }
-    let mut failures = failures.into_inner().expect("no panics while holding the lock");
-    failures.sort_by_key(|f| (f.0, f.1));
-    Ok(Outcome {
-        written: written.into_inner(),
-        collisions: collisions.into_inner(),
-        failures,
-        done_by_others: by_others.into_inner(),
-    })
+    out.failures.sort_by_key(|f| (f.0, f.1));
+    Ok(out)
+}
+
+/// What [`run_task`] did with a task.
+enum TaskOutcome {
+    Written {
+        collisions: u64,
+    },
+    /// The engine rejected it (the marker is written).
+    Failed(String),
+    /// Another process sharing the data root finished it.
+    DoneByOther,
+    /// Another live process holds its claim (who).
+    Busy(String),
+}
+
+/// Runs one task, unless another process has finished or claimed it.
+fn run_task(job: &Job, t: &Task, progress: &dyn Progress) -> Result<TaskOutcome, ExecuteError> {
+    let pending = || job.trajectory_state(t.index) == TrajectoryState::Pending;
+    let done_by_other = || {
+        progress.trajectory_done();
+        Ok(TaskOutcome::DoneByOther)
+    };
+    if !pending() {
+        return done_by_other();
+    }
+    let claim_file = claim_path(&job.dir, t.index);
+    let claim = match try_claim(&claim_file).map_err(|source| CacheError::Io { path: claim_file, source })? {
+        ClaimOutcome::Claimed(c) => c,
+        ClaimOutcome::Busy(owner) => return Ok(TaskOutcome::Busy(owner)),
+    };
+    // finished by its previous owner between our look and our claim
+    if !pending() {
+        return done_by_other();
+    }
+    let last = AtomicU64::new(0);
+    let cb = |done: u64| {
+        let prev = last.swap(done, Ordering::Relaxed);
+        progress.collisions(done.saturating_sub(prev));
+        claim.heartbeat();
+    };
+    let id = TrajectoryId { index: t.index, seed: t.seed };
+    let result = if job.final_velocities {
+        sim::dsmc::run_with_final_velocities(&job.spec, t.seed, &cb).map(|(tr, v)| (tr, Some(v)))
+    } else {
+        sim::run_trajectory(&job.spec, t.seed, &cb).map(|tr| (tr, None))
+    };
+    let outcome = match result {
+        Ok((tr, velocities)) => {
+            // the velocities first: the trajectory file marks the task done
+            if let Some(v) = velocities {
+                write_velocities(&velocities_path(&job.dir, t.index), &v, id)?;
+            }
+            let total = tr.stats.collisions;
+            progress.collisions(total.saturating_sub(last.load(Ordering::Relaxed)));
+            write_trajectory(&trajectory_path(&job.dir, t.index), &tr, id)?;
+            TaskOutcome::Written { collisions: total }
+        }
+        Err(e) => {
+            let msg = e.to_string();
+            let text = format!("seed = {}\nerror = {:?}\n", t.seed, msg);
+            let p = cache::failure_path(&job.dir, t.index);
+            crate::atomic::write_bytes_atomic(&p, text.as_bytes()).map_err(|source| CacheError::Io { path: p, source })?;
+            TaskOutcome::Failed(msg)
+        }
+    };
+    drop(claim);
+    progress.trajectory_done();
+    Ok(outcome)
 }
 
 #[cfg(test)]

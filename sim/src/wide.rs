@@ -48,24 +48,10 @@ macro_rules! wide_dispatch {
 }
 pub(crate) use wide_dispatch;
 
-/// True when this CPU can run the wide build. (The same features as the
-/// `target_feature` attribute in `wide_dispatch!`: an attribute cannot take
-/// the list from a constant or a macro.)
+include!("wide_features.rs");
+
+/// True when this CPU can run the wide build.
 #[inline]
 pub fn available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("avx512vl")
-            && std::arch::is_x86_feature_detected!("avx512dq")
-            && std::arch::is_x86_feature_detected!("avx512bw")
-            && std::arch::is_x86_feature_detected!("bmi1")
-            && std::arch::is_x86_feature_detected!("bmi2")
-            && std::arch::is_x86_feature_detected!("lzcnt")
-            && std::arch::is_x86_feature_detected!("popcnt")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    cpu_has_wide_features()
 }
