@@ -24,7 +24,7 @@ endif
 TIMED   := TIMINGS=$(DATA)/provenance/timings.tsv scripts/timed
 
 .PHONY: all help build figures test unit-tests check-figures update-figure-references mutants \
-        paper stress bench bench-error fmt-check
+        paper stress bench bench-error fmt-check workflow-env workflow test-workflow test-slurm
 
 all: figures
 
@@ -34,6 +34,9 @@ help:
 	@echo "make check-figures [PROFILE=...]      rerun a profile and compare its figures with figures/reference"
 	@echo "make update-figure-references [PROFILE=...]  deliberately rewrite the committed references"
 	@echo "make paper [PROFILE=...]             render the reproduction report paper/build/index.html"
+	@echo "make workflow [PROFILE=...]          figures and report through Snakemake (workflow/Snakefile), local"
+	@echo "make test-workflow                   the workflow against make figures PROFILE=quick (part of make test)"
+	@echo "make test-slurm                      the quick profile through a real one-node Slurm on this machine"
 	@echo "make stress                           long engine stress tests (not in CI)"
 	@echo "make bench                            engine throughput benchmarks"
 	@echo "make bench-error                      standard error against CPU time, both engines"
@@ -56,6 +59,7 @@ unit-tests: build
 
 test: unit-tests
 	$(MAKE) check-figures PROFILE=quick
+	$(MAKE) test-workflow
 
 check-figures: figures
 	$(BIN)/check-figures --profile $(PROFILE) --fresh $(FIGOUT)
@@ -68,6 +72,33 @@ paper: build
 	    --data $(DATA) --figures-out $(FIGOUT)
 	$(BIN)/paper --check paper/build/index.html --profile $(PROFILE) --data $(DATA) --figures-out $(FIGOUT)
 
+# The workflow (workflow/Snakefile): Snakemake and its Slurm executor plugin in a project-local
+# virtual environment, installed from the pinned workflow/requirements.txt.
+VENV      := .venv
+SNAKEMAKE := $(VENV)/bin/snakemake
+
+workflow-env: $(SNAKEMAKE)
+
+$(SNAKEMAKE): workflow/requirements.txt
+	python3 -m venv $(VENV)
+	$(VENV)/bin/pip install --quiet --disable-pip-version-check -r workflow/requirements.txt
+	touch $@
+
+# make figures and make paper as a workflow, with the local executor on this machine's 2 cores
+workflow: build workflow-env
+	$(SNAKEMAKE) -s workflow/Snakefile --profile workflow/profiles/local --config profile=$(PROFILE)
+
+# The workflow against make figures PROFILE=quick: kill and resume, byte-identical outputs
+test-workflow: build workflow-env
+	$(MAKE) figures PROFILE=quick
+	SNAKEMAKE=$(SNAKEMAKE) scripts/test-workflow
+
+# The quick profile through a real one-node Slurm (slurmctld, slurmd, slurmdbd on localhost;
+# installs Debian's slurm-wlm, slurmdbd, munge, mariadb-server when missing; needs root)
+test-slurm: build workflow-env
+	$(MAKE) figures PROFILE=quick
+	SNAKEMAKE=$(SNAKEMAKE) scripts/test-slurm
+
 stress:
 	$(CARGO) run --release -p sim --bin edmd-stress
 
@@ -75,8 +106,6 @@ bench:
 	$(CARGO) run --release -p sim --bin edmd-bench
 	$(CARGO) run --release -p sim --bin dsmc-bench
 
-# Skipped, not failed, where rustfmt is not installed (a toolchain without
-# the component); CI runs it before the tests.
 # Mutation testing of the physics kernels (cargo-mutants, installed on first use under $(TOOLS);
 # settings in .cargo/mutants.toml). All of them: about 3700 mutants, a day on 2 cores; narrow with
 # MUTANTS_FILES=stats/src/pooled.rs and MUTANTS_FLAGS='-F collision_impulse'. Results in
@@ -89,6 +118,8 @@ mutants:
 	@test -x $(TOOLS)/bin/cargo-mutants || $(CARGO) install --locked cargo-mutants --version $(MUTANTS_VERSION) --root $(TOOLS)
 	PATH="$(TOOLS)/bin:$$PATH" $(CARGO) mutants $(foreach f,$(MUTANTS_FILES),-f '$(f)') $(MUTANTS_FLAGS)
 
+# Skipped, not failed, where rustfmt is not installed (a toolchain without
+# the component); CI runs it before the tests.
 fmt-check:
 	@if $(CARGO) fmt --version >/dev/null 2>&1; then $(CARGO) fmt --all --check && echo "fmt-check: ok"; \
 	else echo "fmt-check: rustfmt is not installed (rustup component add rustfmt), skipped"; fi

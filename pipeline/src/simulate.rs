@@ -50,6 +50,8 @@ pub enum SimulateError {
         #[source]
         source: sim::SimError,
     },
+    #[error("--run {key}: no job of the plan has this run key ({known} jobs; `simulate --plan-json` lists their keys)")]
+    UnknownRunKey { key: String, known: usize },
     #[error(transparent)]
     Cache(#[from] CacheError),
 }
@@ -79,6 +81,12 @@ pub struct Job {
 }
 
 impl Job {
+    /// The collisions one trajectory takes, transient and window: N/2 per collision per particle.
+    pub fn collisions_per_trajectory(&self) -> f64 {
+        let s = &self.spec;
+        s.system.n_particles as f64 / 2.0 * (s.transient_collisions_per_particle + s.measure_collisions_per_particle)
+    }
+
     /// The cache state of trajectory `index`; with `final_velocities`, a trajectory whose
     /// velocities are missing is pending (rerun: the run is deterministic).
     pub fn trajectory_state(&self, index: u64) -> TrajectoryState {
@@ -171,6 +179,75 @@ pub fn plan(runs: &[RunDef], data: &Path) -> Result<Vec<Job>, SimulateError> {
         }
     }
     Ok(jobs)
+}
+
+/// Keeps only the jobs whose run key (directory name under `<data>/runs/`) is in `keys`; a key
+/// that names no job of the plan is an error.
+pub fn select_run_keys(jobs: Vec<Job>, keys: &[String]) -> Result<Vec<Job>, SimulateError> {
+    if let Some(k) = keys.iter().find(|k| !jobs.iter().any(|j| &j.key.0 == *k)) {
+        return Err(SimulateError::UnknownRunKey { key: k.clone(), known: jobs.len() });
+    }
+    Ok(jobs.into_iter().filter(|j| keys.contains(&j.key.0)).collect())
+}
+
+/// What a workflow engine schedules from (`simulate --plan-json`): every job with its size, and the
+/// jobs each figure reads.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct WorkflowPlan {
+    pub profile: String,
+    pub figures: Vec<PlanFigure>,
+    pub jobs: Vec<PlanJob>,
+}
+
+/// A figure, the run keys of the jobs its reduction reads, and which tables it has.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PlanFigure {
+    pub name: String,
+    pub jobs: Vec<String>,
+    /// `predict` writes its theory table.
+    pub theory: bool,
+    /// `reduce` writes its reduced table.
+    pub reduced: bool,
+}
+
+/// One (run, alpha) job: its cache key and directory, and what sizes a cluster job for it.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct PlanJob {
+    pub key: String,
+    pub run: String,
+    pub alpha: f64,
+    pub engine: Engine,
+    pub n_particles: usize,
+    pub trajectories: u64,
+    pub collisions_per_trajectory: f64,
+    pub dir: PathBuf,
+}
+
+/// The plan of `jobs` for the figures `chosen` (whose runs `jobs` resolve).
+pub fn workflow_plan(profile: &str, chosen: &[&crate::config::FigureConfig], jobs: &[Job]) -> WorkflowPlan {
+    let figures = chosen
+        .iter()
+        .map(|f| PlanFigure {
+            name: f.name.clone(),
+            jobs: jobs.iter().filter(|j| f.runs.contains(&j.run)).map(|j| j.key.0.clone()).collect(),
+            theory: f.theory.is_some(),
+            reduced: f.reduced.is_some(),
+        })
+        .collect();
+    let jobs = jobs
+        .iter()
+        .map(|j| PlanJob {
+            key: j.key.0.clone(),
+            run: j.run.clone(),
+            alpha: j.alpha,
+            engine: j.spec.engine,
+            n_particles: j.spec.system.n_particles,
+            trajectories: j.trajectories,
+            collisions_per_trajectory: j.collisions_per_trajectory(),
+            dir: j.dir.clone(),
+        })
+        .collect();
+    WorkflowPlan { profile: profile.to_string(), figures, jobs }
 }
 
 /// One trajectory to run.

@@ -527,3 +527,53 @@ fn simulate_into_a_log_prints_progress_lines() {
     let err = String::from_utf8_lossy(&quiet.stderr);
     assert!(quiet.status.success() && err.contains("11 trajectories written") && !err.contains("ETA"), "--quiet: none: {err}");
 }
+
+#[test]
+fn plan_json_lists_the_jobs_and_run_selects_one_job_and_shard() {
+    let d = Scratch::new("plan");
+    tiny_figures(&d);
+    let common = ["--figures-dir", "figs", "--profile", "quick", "--data", "data"];
+    let mut a = common.to_vec();
+    a.push("--plan-json");
+    let out = run(SIMULATE, &a, &d.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let plan: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the plan is JSON");
+    assert_eq!(plan["profile"], "quick");
+    let jobs = plan["jobs"].as_array().unwrap();
+    // runs `scan` (alpha 0.7, 0.9; 4 trajectories) and `tt` (alpha 0.9; 3 trajectories), N = 200
+    assert_eq!(jobs.len(), 3);
+    let traj: Vec<u64> = jobs.iter().map(|j| j["trajectories"].as_u64().unwrap()).collect();
+    assert_eq!(traj.iter().sum::<u64>(), 11);
+    for j in jobs {
+        assert_eq!(j["engine"], "dsmc");
+        assert_eq!(j["n_particles"], 200);
+        // N/2 collisions per collision per particle, transient and window (40 cpp)
+        let c = j["collisions_per_trajectory"].as_f64().unwrap();
+        assert!(c > 200.0 / 2.0 * 40.0, "{c}");
+    }
+    let figures = plan["figures"].as_array().unwrap();
+    let jobs_of = |name: &str| figures.iter().find(|f| f["name"] == name).unwrap()["jobs"].as_array().unwrap().len();
+    assert_eq!((jobs_of("fig1"), jobs_of("fig5")), (2, 1));
+    assert!(!d.path("data").exists(), "--plan-json writes nothing");
+
+    // one job's second shard of two: trajectories 1 and 3 of that key only
+    let key = jobs.iter().find(|j| j["trajectories"] == 4).unwrap()["key"].as_str().unwrap().to_string();
+    let mut s = common.to_vec();
+    s.extend(["--run", &key, "--shard", "2/2", "--threads", "1"]);
+    let out = run(SIMULATE, &s, &d.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let written: Vec<String> = files_under(&d.path("data/runs"))
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "parquet"))
+        .map(|p| p.strip_prefix(d.path("data/runs")).unwrap().display().to_string())
+        .collect();
+    assert_eq!(written, [format!("{key}/traj-00001.parquet"), format!("{key}/traj-00003.parquet")]);
+
+    // a key that is not in the plan is refused, naming it
+    let mut s = common.to_vec();
+    s.extend(["--run", "dsmc-n200-alpha0.5000-0000000000000000"]);
+    let out = run(SIMULATE, &s, &d.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("--run dsmc-n200-alpha0.5000-0000000000000000: no job of the plan"), "{err}");
+}

@@ -35,6 +35,9 @@ struct Args {
     figures_out: PathBuf,
     #[arg(long, default_value = "paper")]
     profile: Profile,
+    /// The git checkout whose commit and state the page records.
+    #[arg(long, default_value = ".")]
+    repo: PathBuf,
     /// Render even if inputs are missing, with a visible warning box (development only).
     #[arg(long)]
     allow_missing: bool,
@@ -87,7 +90,7 @@ fn run() -> Result<()> {
         figures_out: a.figures_out,
         profile: a.profile,
         allow_missing: a.allow_missing,
-        repo: ".".into(),
+        repo: a.repo,
         timing_rows: None,
     };
     if let Some(p) = &a.check {

@@ -5,6 +5,8 @@
 //!     simulate --profile paper --figures fig1,fig5
 //!     simulate --profile paper --shard 3/8     # one job of a cluster array
 //!     simulate --profile paper --dry-run       # plan only
+//!     simulate --profile paper --plan-json     # the plan for a workflow engine (workflow/Snakefile)
+//!     simulate --profile paper --run KEY --shard 2/4   # one cluster job: one run key, one shard
 //!
 //! Results do not depend on --threads or --shard: each trajectory's seed is
 //! a hash of (base seed, alpha, index).
@@ -41,6 +43,12 @@ struct Args {
     /// Print the plan and exit.
     #[arg(long)]
     dry_run: bool,
+    /// Print the plan as JSON on stdout (run keys, sizes, the jobs each figure reads) and exit.
+    #[arg(long, conflicts_with = "dry_run")]
+    plan_json: bool,
+    /// Only the jobs with these run keys (directory names under <data>/runs/, comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    run: Vec<String>,
     /// When stderr is not a terminal (a log file, a cluster job's output), print a progress line
     /// (done/total, rate, ETA) every this many seconds.
     #[arg(long, default_value_t = 30.0, value_parser = pipeline::cli::positive_finite)]
@@ -134,7 +142,15 @@ fn run() -> Result<()> {
     let sel = args.sel.figure_names();
     let chosen = figs.select(&sel)?;
     let runs = figs.runs_for(&chosen, args.sel.profile)?;
-    let jobs = simulate::plan(&runs, &args.sel.data)?;
+    let mut jobs = simulate::plan(&runs, &args.sel.data)?;
+    if args.plan_json {
+        let plan = simulate::workflow_plan(args.sel.profile.name(), &chosen, &jobs);
+        println!("{}", serde_json::to_string_pretty(&plan).context("serialising the plan")?);
+        return Ok(());
+    }
+    if !args.run.is_empty() {
+        jobs = simulate::select_run_keys(jobs, &args.run)?;
+    }
     if !args.dry_run {
         for q in simulate::verify_cached(&jobs, args.shard)? {
             eprintln!(
@@ -187,14 +203,7 @@ fn run() -> Result<()> {
         return failed_earlier(summary.failed);
     }
 
-    // Expected collisions: N/2 per collision per particle.
-    let expected: f64 = tasks
-        .iter()
-        .map(|t| {
-            let s = &jobs[t.job].spec;
-            s.system.n_particles as f64 / 2.0 * (s.transient_collisions_per_particle + s.measure_collisions_per_particle)
-        })
-        .sum();
+    let expected: f64 = tasks.iter().map(|t| jobs[t.job].collisions_per_trajectory()).sum();
     let pb = if args.quiet {
         ProgressBar::with_draw_target(Some(expected as u64), ProgressDrawTarget::hidden())
     } else {

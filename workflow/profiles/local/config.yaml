@@ -1,0 +1,3 @@
+# `make workflow`: this machine's cores, resuming what an interrupted run left incomplete.
+cores: 2
+rerun-incomplete: true
