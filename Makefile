@@ -112,11 +112,15 @@ bench:
 # mutants.out/ (caught.txt, missed.txt, timeout.txt, unviable.txt).
 TOOLS ?= $(HOME)/.cache/usf-repro/tools
 MUTANTS_VERSION := 27.1.0
+# a target directory of its own: mutated builds never replace the stage binaries or hold the
+# main build's lock, and a crate's tests build only its dependencies (no polars)
+MUTANTS_TARGET_DIR ?= $(HOME)/.cache/usf-repro/mutants-target
 MUTANTS_FILES ?= theory/src/**/*.rs stats/src/**/*.rs sim/src/edmd/collision.rs sim/src/edmd/geometry.rs \
     sim/src/observables.rs sim/src/dsmc/*.rs
 mutants:
 	@test -x $(TOOLS)/bin/cargo-mutants || $(CARGO) install --locked cargo-mutants --version $(MUTANTS_VERSION) --root $(TOOLS)
-	PATH="$(TOOLS)/bin:$$PATH" $(CARGO) mutants $(foreach f,$(MUTANTS_FILES),-f '$(f)') $(MUTANTS_FLAGS)
+	PATH="$(TOOLS)/bin:$$PATH" CARGO_TARGET_DIR=$(MUTANTS_TARGET_DIR) \
+	    $(CARGO) mutants $(foreach f,$(MUTANTS_FILES),-f '$(f)') $(MUTANTS_FLAGS)
 
 # Skipped, not failed, where rustfmt is not installed (a toolchain without
 # the component); CI runs it before the tests.

@@ -37,20 +37,33 @@ pub struct MeasuredInputs {
 /// The σ-integrated collision kernel of eq. `tij`,
 /// K_ij(c1, c2) = ∫dσ Θ(σ·g)(σ·g)[b_i(c1') b_j(c2') − b_i(c1) b_j(c2)], g = c1 − c2, with the
 /// post-collisional velocities of eq. `collisionRule`; T_ij is its mean over χ(c1)χ(c2).
+/// Computes the angle rule on every call: for many calls, build one [`AngleRule`].
 pub fn collision_kernel(c1: (f64, f64), c2: (f64, f64), alpha: f64) -> [[f64; 4]; 4] {
-    kernel_on(&AngleRule::new(), c1, c2, alpha)
+    AngleRule::new().kernel(c1, c2, alpha)
 }
 
-/// The Gauss–Legendre rule over the impact angles, computed once per estimate.
-struct AngleRule {
+/// The Gauss–Legendre rule over the impact angles (an eigenproblem: build it once per estimate
+/// or quadrature, not per pair).
+pub struct AngleRule {
     nodes: Vec<f64>,
     weights: Vec<f64>,
 }
 
 impl AngleRule {
-    fn new() -> AngleRule {
+    pub fn new() -> AngleRule {
         let (nodes, weights) = gauss_legendre(ANGLE_NODES, -std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2);
         AngleRule { nodes, weights }
+    }
+
+    /// [`collision_kernel`] on this rule.
+    pub fn kernel(&self, c1: (f64, f64), c2: (f64, f64), alpha: f64) -> [[f64; 4]; 4] {
+        kernel_on(self, c1, c2, alpha)
+    }
+}
+
+impl Default for AngleRule {
+    fn default() -> Self {
+        AngleRule::new()
     }
 }
 

@@ -8,7 +8,7 @@ use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand_distr::{Distribution, Normal};
 use theory::collision::{b_fn, collide, jr_phi, t_closed_form};
-use theory::measured::{MeasuredInputs, collision_kernel, measured_b0, neighbour_pairs, t_estimate};
+use theory::measured::{AngleRule, MeasuredInputs, collision_kernel, measured_b0, neighbour_pairs, t_estimate};
 use theory::printed::t0_c1sq_c2sq_d2;
 use theory::quadrature::{gauss_legendre, gauss_normal};
 use theory::{Conditions, Quantity, Route, Theory};
@@ -79,6 +79,7 @@ fn t_by_quadrature(alpha: f64) -> [[f64; 4]; 4] {
     let (gs, wgs) = gauss_normal(14, 0.25);
     let (rs, wrs) = gauss_legendre(48, 0.0, 12.0);
     let n_phi = 32;
+    let kernel = AngleRule::new();
     let mut t = [[0.0; 4]; 4];
     for (gx, wx) in gs.iter().zip(&wgs) {
         for (gy, wy) in gs.iter().zip(&wgs) {
@@ -92,7 +93,7 @@ fn t_by_quadrature(alpha: f64) -> [[f64; 4]; 4] {
                     let c2 = (gx - g.0 / 2.0, gy - g.1 / 2.0);
                     let w =
                         wx * wy * radial * (2.0 * std::f64::consts::PI / n_phi as f64) * jr_weight(eps, c1) * jr_weight(eps, c2);
-                    let k = collision_kernel(c1, c2, alpha);
+                    let k = kernel.kernel(c1, c2, alpha);
                     for i in 0..4 {
                         for j in 0..4 {
                             t[i][j] += w * k[i][j];
