@@ -217,14 +217,18 @@ fn jackknife_matches_the_true_sampling_error() {
 #[test]
 fn jackknife_of_the_mean_is_the_classical_standard_error() {
     let mut r = rng(9);
-    let per: Vec<Vec<f64>> = (0..17).map(|_| vec![1.0, StandardNormal.sample(&mut r)]).collect();
-    let j = jackknife(&per, None, &|t: &[f64]| vec![t[1] / t[0]]).unwrap();
-    let xs: Vec<f64> = per.iter().map(|p| p[1]).collect();
-    let m = xs.iter().sum::<f64>() / 17.0;
-    let se = (xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / 16.0 / 17.0).sqrt();
-    assert!((j.stderr[0] - se).abs() < 1e-12 && (j.value[0] - m).abs() < 1e-12);
-    assert!((j.bias_corrected[0] - m).abs() < 1e-12, "a linear estimator has no jackknife bias");
-    assert!(jackknife(&per[..1], None, &|t: &[f64]| vec![t[1]]).is_err());
+    // down to 2 trajectories, the fewest groups a jackknife has
+    for n in [17usize, 3, 2] {
+        let per: Vec<Vec<f64>> = (0..n).map(|_| vec![1.0, StandardNormal.sample(&mut r)]).collect();
+        let j = jackknife(&per, None, &|t: &[f64]| vec![t[1] / t[0]]).unwrap();
+        let xs: Vec<f64> = per.iter().map(|p| p[1]).collect();
+        let m = xs.iter().sum::<f64>() / n as f64;
+        let se = (xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1) as f64 / n as f64).sqrt();
+        assert!((j.stderr[0] - se).abs() < 1e-12 && (j.value[0] - m).abs() < 1e-12, "n = {n}");
+        assert!((j.bias_corrected[0] - m).abs() < 1e-12, "a linear estimator has no jackknife bias");
+        assert_eq!(j.groups, n);
+        assert!(jackknife(&per[..1], None, &|t: &[f64]| vec![t[1]]).is_err());
+    }
 }
 
 #[test]
@@ -376,4 +380,93 @@ fn usf_two_time_at_lag_zero_equals_one_time_and_normalises() {
     assert_eq!(tt.names().len(), e2.len());
     assert!(tt.check_grid(&[0.0, 0.5, 1.0], 1e-9).is_ok());
     assert!(tt.check_grid(&[0.0, 0.5, 1.1], 1e-9).is_err());
+    // the tolerance is a fraction of dt (0.5): 0.1 dt allows 0.04 off the grid, not 0.06
+    assert!(tt.check_grid(&[0.0, 0.5, 1.0], 0.0).is_ok(), "an exact grid with no tolerance");
+    assert!(tt.check_grid(&[0.0, 0.54, 1.0], 0.1).is_ok());
+    assert!(tt.check_grid(&[0.0, 0.56, 1.0], 0.1).is_err());
+}
+
+#[test]
+fn pooled_totals_are_the_count_the_sums_and_the_packed_products_by_hand() {
+    // k = 3, samples (1, 2, 3) and (4, 5, 6): count, sums of x_a, sums of x_a x_b for a <= b
+    let pc = PooledCovariance { k: 3 };
+    let t = pc.accumulate(&[[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]).unwrap();
+    assert_eq!(t, [2.0, 5.0, 7.0, 9.0, 17.0, 22.0, 27.0, 29.0, 36.0, 45.0]);
+    assert_eq!(pc.len(), t.len(), "1 + k + k(k+1)/2 totals, nothing more");
+    assert_eq!(pc.is_empty(), pc.len() == 0);
+    let mc = pc.estimate(&t);
+    // mean (2.5, 3.5, 4.5); every 1/M covariance entry is (3/2)^2 = 2.25 (the samples differ by 3 in each component)
+    assert_eq!(mc.mean, [2.5, 3.5, 4.5]);
+    assert!(mc.cov.iter().all(|c| (c - 2.25).abs() < 1e-12), "{:?}", mc.cov);
+}
+
+#[test]
+fn lagged_totals_by_hand() {
+    // k = 1, lags 0 and 1, series 1, 2, 4: per lag the pair count, the late and early sums, and
+    // the sum of late * early products
+    let lc = LaggedCovariance { k: 1, max_lag: 1 };
+    let t = lc.accumulate(&[[1.0], [2.0], [4.0]]).unwrap();
+    assert_eq!(t, [3.0, 7.0, 7.0, 21.0, 2.0, 6.0, 3.0, 10.0]);
+    assert_eq!(lc.len(), t.len());
+    assert_eq!(lc.is_empty(), lc.len() == 0);
+}
+
+#[test]
+fn series_diagnostics_by_hand_and_independent_of_the_mean() {
+    // autocovariance of 1, 2, 4 (mean 7/3) about its mean, 1/n normalisation
+    let g = autocovariance(&[1.0, 2.0, 4.0], 2);
+    for (got, want) in g.iter().zip([14.0 / 9.0, -1.0 / 27.0, -20.0 / 27.0]) {
+        assert!((got - want).abs() < 1e-14, "{g:?}");
+    }
+    // both diagnostics see deviations from the mean only: a shift of the series changes neither
+    let mut r = rng(21);
+    let mut x = vec![0.0; 4000];
+    for s in 1..x.len() {
+        let e: f64 = StandardNormal.sample(&mut r);
+        x[s] = 0.8 * x[s - 1] + e;
+    }
+    let shifted: Vec<f64> = x.iter().map(|v| v + 100.0).collect();
+    let (a, b) = (autocovariance(&x, 20), autocovariance(&shifted, 20));
+    assert!(a.iter().zip(&b).all(|(p, q)| (p - q).abs() < 1e-8 * a[0]), "{a:?} vs {b:?}");
+    let (ta, tb) = (integrated_autocorrelation_time(&x, 6.0).unwrap(), integrated_autocorrelation_time(&shifted, 6.0).unwrap());
+    assert!((ta.tau - tb.tau).abs() < 1e-8 * ta.tau && ta.window == tb.window, "{ta:?} vs {tb:?}");
+    // ... nor does a change of units
+    let scaled: Vec<f64> = x.iter().map(|v| 3.0 * v).collect();
+    let ts = integrated_autocorrelation_time(&scaled, 6.0).unwrap();
+    assert!((ta.tau - ts.tau).abs() < 1e-8 * ta.tau && ta.window == ts.window, "{ta:?} vs {ts:?}");
+    // a ramp stays correlated over every window up to n/2: refused, not extrapolated
+    let ramp: Vec<f64> = (0..8).map(f64::from).collect();
+    let err = integrated_autocorrelation_time(&ramp, 6.0).unwrap_err().to_string();
+    assert!(err.contains("no window W <= n/2 = 4"), "{err}");
+    // by hand: 1 1 -1 -1 1 1 -1 -1 has gamma(0) = 1, gamma(1) = 1/8, so tau(W = 1) = 1.25, and with
+    // c = 0.5 the window closes at once (1 >= 0.625); Sokal's error tau sqrt(2 (2W + 1) / n)
+    let square: Vec<f64> = [1.0, 1.0, -1.0, -1.0].repeat(2);
+    let t = integrated_autocorrelation_time(&square, 0.5).unwrap();
+    assert_eq!(t.window, 1);
+    assert!((t.tau - 1.25).abs() < 1e-15 && (t.stderr - 1.25 * 0.75f64.sqrt()).abs() < 1e-15, "{t:?}");
+    // 8 samples are the fewest it accepts
+    let alternating: Vec<f64> = (0..8).map(|s| if s % 2 == 0 { 1.0 } else { -1.0 }).collect();
+    assert!(integrated_autocorrelation_time(&alternating, 1.0).is_ok());
+    let err = integrated_autocorrelation_time(&alternating[..7], 1.0).unwrap_err().to_string();
+    assert!(err.contains("7 samples"), "{err}");
+}
+
+#[test]
+fn blocking_by_hand_on_eight_samples() {
+    // 1 3 2 6 4 4 0 4: mean 3, variance 26/8, lag-1 autocovariance -5/8;
+    // level 1 (pair means 2 4 4 2): variance 1, lag-1 autocovariance -1/4; two pairs left: stop
+    let b = blocking(&[1.0, 3.0, 2.0, 6.0, 4.0, 4.0, 0.0, 4.0]).unwrap();
+    let shape: Vec<(usize, usize)> = b.levels.iter().map(|l| (l.block_size, l.n_blocks)).collect();
+    assert_eq!(shape, [(1, 8), (2, 4)]);
+    let se = [(3.25f64 / 7.0).sqrt(), (1.0f64 / 3.0).sqrt()];
+    for (l, (s, dof)) in b.levels.iter().zip(se.iter().zip([7.0f64, 3.0])) {
+        assert!((l.stderr - s).abs() < 1e-14 && (l.stderr_err - s / (2.0 * dof).sqrt()).abs() < 1e-14, "{l:?}");
+    }
+    // Jonsson's M_0 = 8 (5/8 / 3.25)^2 + 4 (1/4)^2 = 0.546 is far below the chi^2(2) 99 % quantile (9.2)
+    assert_eq!(b.chosen, Some(0));
+    assert_eq!(b.stderr(), Some(se[0]));
+    // a constant series has no error, at level 0; fewer than 8 samples are refused
+    let flat = blocking(&[5.0; 8]).unwrap();
+    assert_eq!((flat.chosen, flat.stderr()), (Some(0), Some(0.0)));
+    assert!(blocking(&[5.0; 7]).unwrap_err().to_string().contains("7 samples"));
 }

@@ -205,3 +205,52 @@ fn shapes_and_degenerate_inputs_are_errors() {
     assert!(jackknife_covariance(&[vec![1.0]]).is_err());
     let _ = pool(&[vec![1.0]]).unwrap();
 }
+
+#[test]
+fn independent_points_converts_t_scores_by_their_own_degrees_of_freedom() {
+    // one point, z = 2 from g groups: a Student t with g - 1 degrees of freedom, whose tails have
+    // closed forms for 1 and 2 (Cauchy: 1/2 - atan(t)/pi; t_2: 1/2 - t/(2 sqrt(t^2 + 2))),
+    // turned into the normal deviate with the same tail (typed in from Python's NormalDist)
+    for (g, tail, deviate) in
+        [(2usize, 0.147_583_617_650_433_26, 1.046_853_317_334_932), (3, 0.091_751_709_536_136_93, 1.330_045_079_213_288_3)]
+    {
+        let closed = if g == 2 { 0.5 - 2f64.atan() / std::f64::consts::PI } else { 0.5 - 2.0 / (2.0 * 6f64.sqrt()) };
+        assert!((closed - tail).abs() < 1e-15);
+        let s = independent_points(&[2.0], &[g]).unwrap();
+        assert!((s.chi2 - deviate * deviate).abs() < 1e-9, "g = {g}: chi2 {} vs {}", s.chi2, deviate * deviate);
+        assert_eq!(s.points, 1);
+    }
+    assert!(independent_points(&[2.0], &[1]).is_err(), "one group has no error bar");
+}
+
+#[test]
+fn resolved_means_p_strictly_below_the_threshold() {
+    let at = |p_value| stats::verdict::Significance { chi2: 1.0, points: 1, p_value, method: Method::Independent };
+    assert!(!at(P_RESOLVED).resolved());
+    assert!(at(P_RESOLVED * (1.0 - 1e-12)).resolved());
+}
+
+#[test]
+fn two_groups_are_enough_for_a_jackknife_covariance_and_a_shape_error_is_an_error() {
+    // delete-one means of two samples x1, x2 are x2 and x1: (g - 1)/g sum (theta - mean)^2
+    // = (x1 - x2)^2 / 4, the sample variance over g
+    let (x1, x2) = (1.5, -0.5);
+    let cov = jackknife_covariance(&[vec![x2], vec![x1]]).unwrap();
+    assert!((cov[(0, 0)] - (x1 - x2) * (x1 - x2) / 4.0).abs() < 1e-15);
+    assert!(jackknife_covariance(&[vec![x1]]).is_err());
+    // a covariance that is not p x p is refused whichever side is wrong
+    for (r, c) in [(2, 3), (3, 2), (3, 3)] {
+        assert!(hotelling(&[1.0, 2.0], &nalgebra::DMatrix::identity(r, c), 10).is_err(), "{r}x{c}");
+    }
+}
+
+#[test]
+fn hotelling_of_one_point_is_the_two_sided_t_test() {
+    // p = 1: T^2 = t^2 and F(1, g - 1) = t_{g-1}^2, so p is the two-sided t tail; for g = 3
+    // (2 degrees of freedom) it has the closed form 1 - t/sqrt(t^2 + 2)
+    let t = 2.0f64;
+    let s = hotelling(&[t], &nalgebra::DMatrix::identity(1, 1), 3).unwrap();
+    assert!((s.chi2 - t * t).abs() < 1e-15);
+    let want = 1.0 - t / (t * t + 2.0).sqrt();
+    assert!((s.p_value - want).abs() < 1e-12, "p {} vs {want}", s.p_value);
+}

@@ -260,6 +260,12 @@ fn steady_state_and_md_units() {
 
 #[test]
 fn api_names_and_errors() {
+    // the route names are the configs' and the tables' vocabulary
+    assert_eq!(Route::ALL.map(Route::name), ["paper", "exact", "printed"]);
+    for r in Route::ALL {
+        assert_eq!(Route::from_name(r.name()), Some(r));
+    }
+    assert_eq!(Route::from_name("measured"), None, "the measured route is the pipeline's, not theory's");
     for q in Quantity::ALL {
         assert_eq!(Quantity::from_name(q.name()), Some(q));
         assert!(!q.description().is_empty());
