@@ -24,7 +24,7 @@ endif
 TIMED   := TIMINGS=$(DATA)/provenance/timings.tsv scripts/timed
 
 .PHONY: all help build figures test unit-tests check-figures update-figure-references mutants \
-        paper stress bench bench-error fmt-check workflow-env workflow test-workflow test-slurm
+        paper stress bench bench-error fmt-check clippy workflow-env workflow test-workflow test-slurm
 
 all: figures
 
@@ -38,6 +38,7 @@ help:
 	@echo "make test-workflow                   the workflow against make figures PROFILE=quick (part of make test)"
 	@echo "make test-slurm                      the quick profile through a real one-node Slurm on this machine"
 	@echo "make stress                           long engine stress tests (not in CI)"
+	@echo "make clippy                           the lint CI runs (warnings are errors)"
 	@echo "make bench                            engine throughput benchmarks"
 	@echo "make bench-error                      standard error against CPU time, both engines"
 	@echo "make fmt-check                        the code is as cargo fmt leaves it (rustfmt.toml)"
@@ -99,12 +100,16 @@ test-slurm: build workflow-env
 	$(MAKE) figures PROFILE=quick
 	SNAKEMAKE=$(SNAKEMAKE) scripts/test-slurm
 
+# the #[ignore]d tests of sim/tests/stress.rs; STRESS_SCALE=0.01 for a quick pass
 stress:
-	$(CARGO) run --release -p sim --bin edmd-stress
+	$(CARGO) test --release -p sim --test stress -- --ignored --nocapture --test-threads 1
 
 bench:
-	$(CARGO) run --release -p sim --bin edmd-bench
-	$(CARGO) run --release -p sim --bin dsmc-bench
+	$(CARGO) run --release -p bench --bin edmd-bench
+	$(CARGO) run --release -p bench --bin dsmc-bench
+
+clippy:
+	$(CARGO) clippy --release --workspace --all-targets -- -D warnings
 
 # Mutation testing of the physics kernels (cargo-mutants, installed on first use under $(TOOLS);
 # settings in .cargo/mutants.toml). All of them: about 3700 mutants, a day on 2 cores; narrow with

@@ -12,19 +12,16 @@
 //! one (engine, alpha) therefore share data and are correlated; the fitted
 //! slope is a description of the measured cost law, not an independent test.
 //!
-//! CPU clock: the calling thread's own time on the CPU, read from
-//! `/proc/thread-self/schedstat` (nanoseconds, the scheduler's
-//! sum_exec_runtime), falling back to `utime + stime` of
-//! `/proc/thread-self/stat` (clock ticks, 100 Hz assumed: libc-free, so no
-//! sysconf). A trajectory runs on one rayon worker thread from start to end
-//! (the engines do not use rayon), so its clock counts that trajectory only.
-//! Stolen time of a busy machine is not counted; cache contention is.
+//! CPU clock: the calling thread's own time on the CPU ([`host::cpu_clock`]).
+//! A trajectory runs on one rayon worker thread from start to end (the
+//! engines do not use rayon), so its clock counts that trajectory only.
 //!
 //! Values and error bars are independent of the thread count: the seed is a
 //! function of (engine, alpha, index) and trajectories are pooled in index
 //! order. The CPU seconds are measurements and vary from run to run.
 
 use crate::units::{BOLTZMANN_COLLISIONS_PER_S, packing_fraction, time_from_s};
+use host::cpu_clock::{ClockSource, thread_cpu_ns};
 use sim::{Engine, RunSpec, SampleEvery, SystemParams};
 use stats::usf::{OneTime, SampleMoments};
 use std::sync::Mutex;
@@ -41,45 +38,6 @@ pub const SAMPLE_EVERY_S: f64 = 0.5;
 
 /// The benchmarked quantities: (name in `OneTime::names()`, label).
 pub const QUANTITIES: [(&str, &str); 3] = [("B22_0", "B22(0)"), ("B33_0", "B33(0)"), ("c4", "<c^4>")];
-
-/// Which thread clock was read.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ClockSource {
-    Schedstat,
-    Stat,
-}
-
-impl ClockSource {
-    pub fn name(self) -> &'static str {
-        match self {
-            ClockSource::Schedstat => "/proc/thread-self/schedstat (ns)",
-            ClockSource::Stat => "/proc/thread-self/stat utime+stime (10 ms ticks)",
-        }
-    }
-}
-
-/// CPU time of the calling thread in nanoseconds, and where it came from.
-pub fn thread_cpu_ns() -> Option<(u64, ClockSource)> {
-    if let Some(ns) = std::fs::read_to_string("/proc/thread-self/schedstat").ok().as_deref().and_then(parse_schedstat) {
-        return Some((ns, ClockSource::Schedstat));
-    }
-    let ticks = std::fs::read_to_string("/proc/thread-self/stat").ok().as_deref().and_then(parse_stat_ticks)?;
-    Some((ticks * 10_000_000, ClockSource::Stat))
-}
-
-/// First field of `schedstat`: time on the CPU in ns.
-pub fn parse_schedstat(text: &str) -> Option<u64> {
-    text.split_whitespace().next()?.parse().ok()
-}
-
-/// utime + stime (fields 14 and 15) of `stat`, in clock ticks. The command
-/// name (field 2) may contain spaces, so fields are counted after its `)`.
-pub fn parse_stat_ticks(text: &str) -> Option<u64> {
-    let rest = &text[text.rfind(')')? + 1..];
-    let f: Vec<&str> = rest.split_whitespace().collect();
-    // rest starts at field 3 (state): utime is field 14, i.e. index 11.
-    Some(f.get(11)?.parse::<u64>().ok()? + f.get(12)?.parse::<u64>().ok()?)
-}
 
 /// Seed of trajectory `index` of (engine, alpha): a hash, so that neither the
 /// order of the runs nor the thread count matters.
@@ -98,9 +56,9 @@ pub fn engine_name(engine: Engine) -> &'static str {
 
 /// Collision-rate factor relative to the Boltzmann equation: the Enskog chi
 /// of MD at n = 0.02, which DSMC is given so that its collision frequency
-/// matches MD's (`sim::dsmc::enskog_chi_2d`).
+/// matches MD's (`sim::params::enskog_chi`).
 pub fn chi() -> f64 {
-    sim::dsmc::enskog_chi_2d(packing_fraction(DENSITY))
+    sim::params::enskog_chi(packing_fraction(DENSITY))
 }
 
 pub fn conditions() -> Conditions {
@@ -172,10 +130,10 @@ pub fn measure(spec: &RunSpec, seed: u64) -> Result<Measured, BenchError> {
     let (t0, clock) = thread_cpu_ns().ok_or(BenchError::NoClock)?;
     let log = Mutex::new(vec![(0u64, 0u64)]);
     let progress = |c: u64| {
-        if let Some((t, _)) = thread_cpu_ns() {
-            if let Ok(mut l) = log.lock() {
-                l.push((c, t.saturating_sub(t0)));
-            }
+        if let Some((t, _)) = thread_cpu_ns()
+            && let Ok(mut l) = log.lock()
+        {
+            l.push((c, t.saturating_sub(t0)));
         }
     };
     let tr = sim::run_trajectory(spec, seed, &progress)?;
@@ -338,17 +296,6 @@ mod tests {
         assert_eq!(interpolate_cpu(&log, 200.0), 1600.0);
         assert_eq!(interpolate_cpu(&log, 1e9), 2100.0);
         assert_eq!(interpolate_cpu(&[], 5.0), 0.0);
-    }
-
-    #[test]
-    fn proc_parsers() {
-        assert_eq!(parse_schedstat("131835 1080136 2\n"), Some(131835));
-        let stat = "6636 (a b) c) R 6633 6633 6137 0 -1 4194304 117 0 0 0 17 4 0 0 20 0 1 0";
-        assert_eq!(parse_stat_ticks(stat), Some(21));
-        // The live clock is monotone on this thread.
-        if let (Some((a, _)), Some((b, _))) = (thread_cpu_ns(), thread_cpu_ns()) {
-            assert!(b >= a);
-        }
     }
 
     #[test]

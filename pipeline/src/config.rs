@@ -155,7 +155,7 @@ impl Figures {
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.file_name() != Some("runs.toml".as_ref()))
             .collect();
-        paths.sort_by(|a, b| natural_key(a).cmp(&natural_key(b)));
+        paths.sort_by_key(|p| natural_key(p));
         let figures = paths.iter().map(|p| FigureConfig::load(p, &runs)).collect::<Result<Vec<_>, _>>()?;
         if figures.is_empty() {
             return Err(ConfigError::missing(dir, "<figure configs>", "at least one figure config (*.toml beside runs.toml)"));

@@ -24,7 +24,7 @@ use crate::cache::{
 use crate::claim::{ClaimOutcome, claim_path, try_claim};
 use crate::config::RunDef;
 use crate::trajectory_io::{TrajectoryId, read_trajectory, read_velocities, write_trajectory, write_velocities};
-use crate::units::{BOLTZMANN_COLLISIONS_PER_S, enskog_chi_disks, packing_fraction, time_from_s};
+use crate::units::{BOLTZMANN_COLLISIONS_PER_S, enskog_chi, packing_fraction, time_from_s};
 use rayon::prelude::*;
 use sim::{Engine, RunSpec, SampleEvery, SystemParams};
 use std::path::{Path, PathBuf};
@@ -102,7 +102,7 @@ impl Job {
 /// The collision-rate enhancement over the Boltzmann equation.
 pub fn rate_enhancement(run: &RunDef) -> f64 {
     match run.engine {
-        Engine::Edmd => enskog_chi_disks(packing_fraction(run.density)),
+        Engine::Edmd => enskog_chi(packing_fraction(run.density)),
         Engine::Dsmc => run.collision_rate_factor,
     }
 }
@@ -603,7 +603,7 @@ mod tests {
         let j = job_for(&r, 0.8, Path::new("data")).unwrap();
         let cond = Conditions { density: 0.02, shear_rate: 6.32e-3 };
         let tb = theory::steady_temperature(0.8, &cond).unwrap();
-        let chi = enskog_chi_disks(packing_fraction(0.02));
+        let chi = enskog_chi(packing_fraction(0.02));
         assert!((j.spec.system.initial_temperature * chi * chi / tb - 1.0).abs() < 1e-14);
         // Independent check of the time unit: theory::time_scale is v_s n at
         // the Boltzmann T_s; our sampling interval is set at T_s / chi^2,
@@ -622,7 +622,7 @@ mod tests {
     #[test]
     fn seeds_are_independent_of_planning_order() {
         let r = run();
-        let jobs = plan(&[r.clone()], Path::new("/nonexistent-usf-cache")).unwrap();
+        let jobs = plan(std::slice::from_ref(&r), Path::new("/nonexistent-usf-cache")).unwrap();
         let (tasks, sum) = pending_tasks(&jobs, Shard::ALL);
         assert_eq!(sum.pending, 20);
         let (t2, s2) = pending_tasks(&jobs[1..], "2/3".parse().unwrap());

@@ -94,8 +94,11 @@ pub fn write_trajectory(path: &Path, tr: &Trajectory, id: TrajectoryId) -> Resul
     write_bytes_atomic(path, &bytes).map_err(|source| TableError::Io { path: path.to_path_buf(), source })
 }
 
+/// A parquet reader and its file's key-value metadata.
+type WithMetadata = (ParquetReader<std::fs::File>, Vec<(String, String)>);
+
 /// A parquet reader on `path` and the file's key-value metadata.
-fn open_with_metadata(path: &Path) -> Result<(ParquetReader<std::fs::File>, Vec<(String, String)>), TableError> {
+fn open_with_metadata(path: &Path) -> Result<WithMetadata, TableError> {
     let f = std::fs::File::open(path).map_err(|source| TableError::Io { path: path.to_path_buf(), source })?;
     let mut reader = ParquetReader::new(f);
     let kv = reader
@@ -132,7 +135,7 @@ pub fn read_trajectory(path: &Path) -> Result<(Trajectory, TrajectoryId, Checked
     let f64_col = |name: &str| -> Result<Vec<f64>, TableError> {
         let c = df.column(name).map_err(perr)?;
         let ca = c.f64().map_err(perr)?;
-        finite_values(path, name, &ca)
+        finite_values(path, name, ca)
     };
     let time = f64_col("time")?;
     let collisions: Vec<u64> = {

@@ -25,18 +25,8 @@ pub fn time_from_s(s: f64, temperature: f64, density: f64) -> f64 {
 /// (Counting both partners, as `sim` does: 2 x collisions / N.)
 pub const BOLTZMANN_COLLISIONS_PER_S: f64 = 2.506_628_274_631_000_5; // sqrt(2 pi)
 
-/// Enskog contact value of the pair correlation for hard disks at packing
-/// fraction phi (Henderson): chi = (1 - 7 phi / 16) / (1 - phi)^2. At the
-/// paper's n = 0.02 (phi = 0.0157) it is 1.025: MD collides about 2.5% more
-/// often than the Boltzmann equation.
-pub fn enskog_chi_disks(phi: f64) -> f64 {
-    (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi))
-}
-
-/// Packing fraction of disks, phi = n pi sigma^2 / 4.
-pub fn packing_fraction(density: f64) -> f64 {
-    density * std::f64::consts::PI / 4.0
-}
+/// The Enskog factor and the packing fraction of disks, defined once in `sim`.
+pub use sim::params::{enskog_chi, packing_fraction};
 
 #[cfg(test)]
 mod tests {
@@ -45,20 +35,6 @@ mod tests {
     #[test]
     fn sqrt_two_pi() {
         assert!((BOLTZMANN_COLLISIONS_PER_S - (2.0 * std::f64::consts::PI).sqrt()).abs() < 1e-15);
-    }
-
-    #[test]
-    fn enskog_factor_at_paper_density_is_two_and_a_half_percent() {
-        let chi = enskog_chi_disks(packing_fraction(0.02));
-        assert!((chi - 1.025).abs() < 1e-3, "{chi}");
-        // Independent route: the exact third virial coefficient of disks,
-        // B3/B2^2 = 4/3 - sqrt(3)/pi, with Z = 1 + 2 phi chi gives
-        // chi = 1 + 2 (4/3 - sqrt(3)/pi) phi + O(phi^2) = 1 + 1.5640 phi;
-        // Henderson's form has 25/16 = 1.5625 there.
-        let exact_slope = 2.0 * (4.0 / 3.0 - 3f64.sqrt() / std::f64::consts::PI);
-        let phi = 1e-5;
-        let slope = (enskog_chi_disks(phi) - 1.0) / phi;
-        assert!((slope - exact_slope).abs() < 2e-3, "{slope} vs {exact_slope}");
     }
 
     #[test]

@@ -118,7 +118,8 @@ fn predict_config_writes_csv_and_parquet() {
     let cfg = d.path("curves.toml");
     std::fs::write(
         &cfg,
-        "routes = [\"paper\", \"exact\"]\nquantities = [\"B22_s_norm\", \"lambda2\"]\nalpha = [0.8, 0.9]\ns = { from = 0, to = 4, steps = 5 }\n",
+        "routes = [\"paper\", \"exact\"]\nquantities = [\"B22_s_norm\", \"lambda2\"]\nalpha = [0.8, 0.9]\ns = { from = 0, to = \
+        4, steps = 5 }\n",
     )
     .unwrap();
     let out = run(PREDICT, &["--config", cfg.to_str().unwrap(), "--out", "theory"], &d.0);

@@ -47,11 +47,15 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
 
     #[test]
-    fn a_runs_toml_with_any_value_replaced_loads_or_names_file_and_key(line_pick in any::<prop::sample::Index>(), value in any_value()) {
+    fn a_runs_toml_with_any_value_replaced_loads_or_names_file_and_key(
+        line_pick in any::<prop::sample::Index>(),
+        value in any_value()
+    ) {
         let text = std::fs::read_to_string(repo().join("figures/runs.toml")).unwrap();
         let lines: Vec<&str> = text.lines().collect();
-        let assignments: Vec<usize> =
-            (0..lines.len()).filter(|&i| !lines[i].starts_with('#') && lines[i].contains(" = ") && !lines[i].contains("\"\"\"")).collect();
+        let assignments: Vec<usize> = (0..lines.len())
+            .filter(|&i| !lines[i].starts_with('#') && lines[i].contains(" = ") && !lines[i].contains("\"\"\""))
+            .collect();
         let i = assignments[line_pick.index(assignments.len())];
         let key = lines[i].split(" = ").next().unwrap();
         let mut edited: Vec<String> = lines.iter().map(|l| l.to_string()).collect();

@@ -50,9 +50,13 @@ fn target_z(q: &str, alpha: f64, i: usize) -> f64 {
     }
 }
 
-/// Jackknife replicates of a two-time value from `groups` trajectories whose stderr is exactly
-/// `err`: pseudo-random deviations, centred and scaled, independent between lags.
-fn replicates(source: &str, q: &str, alpha: f64, s: f64, lag: usize, v: f64, err: f64, groups: usize) -> Vec<ReplicateRow> {
+/// Jackknife replicates of the two-time value `row` (at lag index `lag`) from its `n_traj`
+/// trajectories whose stderr is exactly the row's: pseudo-random deviations, centred and scaled,
+/// independent between lags.
+fn replicates(row: &ReducedRow, lag: usize) -> Vec<ReplicateRow> {
+    let (source, q, alpha) = (row.source.as_str(), row.quantity.as_str(), row.alpha);
+    let (s, v, err) = (row.s.expect("a two-time row"), row.value, row.stderr.expect("a stderr"));
+    let groups = row.n_traj as usize;
     let g = groups as f64;
     let u: Vec<f64> = (0..groups).map(|k| ((k * 7919 + lag * 104_729 + k * lag * 31) % 1000) as f64 / 500.0 - 1.0).collect();
     let mean = u.iter().sum::<f64>() / g;
@@ -140,7 +144,7 @@ fn fixture(name: &str) -> Fixture {
                                 } else {
                                     (theory_value("paper", q, a, Some(s)) + target_z(q, a, l) * e, e)
                                 };
-                                rows.push(ReducedRow {
+                                let row = ReducedRow {
                                     source: source.clone(),
                                     alpha: a,
                                     quantity: q.into(),
@@ -148,8 +152,9 @@ fn fixture(name: &str) -> Fixture {
                                     value: v,
                                     stderr: Some(err),
                                     n_traj: 16,
-                                });
-                                reps.extend(replicates(&source, q, a, s, l, v, err, 16));
+                                };
+                                reps.extend(replicates(&row, l));
+                                rows.push(row);
                             }
                         } else {
                             let v = theory_value("paper", q, a, None) + target_z(q, a, i) * e;
@@ -205,7 +210,8 @@ fn fixture(name: &str) -> Fixture {
             }
         }
         let svg = format!(
-            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"10\" height=\"10\"><title>{}</title><rect width=\"10\" height=\"10\"/></svg>",
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"10\" height=\"10\"><title>{}</title><rect width=\"10\" \
+            height=\"10\"/></svg>",
             f.name
         );
         std::fs::write(out.join(format!("{}.svg", f.name)), svg).unwrap();

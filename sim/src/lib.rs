@@ -13,11 +13,9 @@
 pub mod dsmc;
 pub mod edmd;
 pub mod error;
-pub mod huge_pages;
+pub mod memory_hint;
 pub mod observables;
 pub mod params;
-pub mod prefetch;
-pub mod sigpipe;
 pub mod wide;
 
 pub use error::SimError;
@@ -26,16 +24,13 @@ pub use params::{Engine, RunSpec, SampleEvery, SystemParams};
 
 /// Version of the EDMD engine's numerical behaviour. Bump it whenever a
 /// change can alter any number it simulates: it is part of the pipeline's
-/// run-cache key of every EDMD run (see [`Engine::version`]). v3: the
-/// homogeneity modes from tabulated phases, and sums over disks in cell
-/// order (last-bit differences; the trajectories are those of v2).
+/// run-cache key of every EDMD run (see [`Engine::version`]); what each
+/// version changed is in the git log.
 pub const EDMD_VERSION: u32 = 3;
 
 /// Version of the DSMC engine's numerical behaviour (same rule as
 /// [`EDMD_VERSION`]; the two are kept apart so that a change to one engine
-/// keeps the other's cached runs). v3: per-particle speed bounds in the
-/// majorant (a different random stream). v4: the partner index and the
-/// pair's acceptance uniform share one draw (a different random stream).
+/// keeps the other's cached runs).
 pub const DSMC_VERSION: u32 = 4;
 
 impl Engine {

@@ -3,6 +3,20 @@
 use crate::SimError;
 use serde::{Deserialize, Serialize};
 
+/// Packing fraction of hard disks, phi = n pi sigma^2 / 4.
+pub fn packing_fraction(density: f64) -> f64 {
+    density * std::f64::consts::PI / 4.0
+}
+
+/// Enskog contact value of the pair correlation of hard disks at packing
+/// fraction phi (Henderson's form): chi = (1 - 7 phi / 16) / (1 - phi)^2.
+/// MD collides chi times as often as the Boltzmann equation at the same
+/// temperature (about 2.5 % more at the paper's n = 0.02); given to DSMC as
+/// `collision_rate_factor` it gives DSMC the same collision frequency.
+pub fn enskog_chi(phi: f64) -> f64 {
+    (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi))
+}
+
 /// Which engine integrates the dynamics.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -36,7 +50,7 @@ impl SystemParams {
 
     /// Packing fraction phi = n pi sigma^2 / 4 (d = 2).
     pub fn packing_fraction(&self) -> f64 {
-        self.density * std::f64::consts::PI / 4.0
+        packing_fraction(self.density)
     }
 
     /// Checks the system against what the engines can place and integrate, before anything is
@@ -129,5 +143,26 @@ impl RunSpec {
             return Err(bad("collision_rate_factor", self.collision_rate_factor, "exactly 1 for the edmd engine"));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// chi at the paper's density, and its slope at phi -> 0 against an independent route: the
+    /// exact third virial coefficient of disks, B3/B2^2 = 4/3 - sqrt(3)/pi, with Z = 1 + 2 phi chi,
+    /// gives chi = 1 + 2 (4/3 - sqrt(3)/pi) phi + O(phi^2) = 1 + 1.5640 phi (Henderson's form has
+    /// 25/16 = 1.5625 there).
+    #[test]
+    fn enskog_factor_at_the_paper_density_and_its_low_density_slope() {
+        assert!((packing_fraction(4.0 / std::f64::consts::PI) - 1.0).abs() < 1e-15);
+        let chi = enskog_chi(packing_fraction(0.02));
+        assert!((chi - 1.025).abs() < 1e-3, "{chi}");
+        let exact_slope = 2.0 * (4.0 / 3.0 - 3f64.sqrt() / std::f64::consts::PI);
+        let phi = 1e-5;
+        let slope = (enskog_chi(phi) - 1.0) / phi;
+        assert!((slope - exact_slope).abs() < 2e-3, "{slope} vs {exact_slope}");
+        assert!((slope - 25.0 / 16.0).abs() < 1e-4, "{slope}");
     }
 }

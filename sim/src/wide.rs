@@ -3,10 +3,8 @@
 //! The event loops are bound by latency and register pressure, not by
 //! arithmetic width. Compiled for AVX-512 they get 32 vector registers
 //! instead of 16 (fewer spills), three-operand instructions and mask-register
-//! selects. Against the portable build, in interleaved `scripts/bench-ab`
-//! rounds, the EDMD loop measured about 9% faster (40 rounds) and the DSMC
-//! loop about 2% (30 rounds); `edmd-bench --portable` and `dsmc-bench
-//! --portable` run the portable build. The workspace itself is built for
+//! selects; `edmd-bench --portable` and `dsmc-bench --portable` run the
+//! portable build for comparison. The workspace itself is built for
 //! plain x86-64 so that the binaries run anywhere; the loops that gain are
 //! compiled a second time with `#[target_feature(enable = ...)]` and chosen
 //! at run time when the CPU has the features.

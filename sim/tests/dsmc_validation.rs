@@ -245,7 +245,8 @@ fn steady_shear_flow_against_grad() {
         let (dxy, exy) = rel(st.pxy, g.pxy);
         let (dyy, eyy) = rel(st.pyy, g.pyy);
         println!(
-            "alpha={alpha}: T_s = {:.6} +- {:.6} (Grad {:.6}, {:+.2}% +- {:.2}%); Pxy = {:.5} +- {:.5} (Grad {:.5}, {:+.2}% +- {:.2}%); Pyy = {:.5} +- {:.5} (Grad {:.5}, {:+.2}% +- {:.2}%)",
+            "alpha={alpha}: T_s = {:.6} +- {:.6} (Grad {:.6}, {:+.2}% +- {:.2}%); Pxy = {:.5} +- {:.5} (Grad {:.5}, {:+.2}% +- \
+            {:.2}%); Pyy = {:.5} +- {:.5} (Grad {:.5}, {:+.2}% +- {:.2}%)",
             st.temperature.0,
             st.temperature.1,
             g.temperature,

@@ -5,10 +5,9 @@ use sim::SystemParams;
 
 pub const PI: f64 = std::f64::consts::PI;
 
-/// 2D Enskog contact value chi(phi) = (1 - 7 phi / 16) / (1 - phi)^2 (Henderson).
+/// The Enskog contact value at number density n ([`sim::params::enskog_chi`]).
 pub fn chi(density: f64) -> f64 {
-    let phi = density * PI / 4.0;
-    (1.0 - 7.0 * phi / 16.0) / (1.0 - phi).powi(2)
+    sim::params::enskog_chi(sim::params::packing_fraction(density))
 }
 
 /// Boltzmann collision frequency per particle, 2 n sigma sqrt(pi T / m).

@@ -44,9 +44,9 @@ fn inelastic_collapse_is_reported() {
     match err {
         SimError::InelasticCollapse { i, j, count, window, time } => {
             assert!(i < 3 && j < 3 && i != j);
-            assert!(count >= sim::edmd::engine::RAPID_COUNT);
+            assert!(count >= sim::edmd::tuning::RAPID_COUNT);
             // the span of `count` intervals, each shorter than RAPID_DT
-            assert!(window > 0.0 && window < count as f64 * sim::edmd::engine::RAPID_DT, "{window}");
+            assert!(window > 0.0 && window < count as f64 * sim::edmd::tuning::RAPID_DT, "{window}");
             assert!(time > 1.0 && time < 20.0, "{time}");
         }
         e => panic!("unexpected {e}"),

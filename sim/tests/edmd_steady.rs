@@ -68,7 +68,8 @@ fn md_steady_state_is_the_enskog_rates_plus_the_collisional_transfer() {
         let ds_one = steady(Engine::Dsmc, alpha, 1.0, t_boltzmann);
         let (_, pxy_grad, pyy_grad) = th.prediction(theory::Route::Exact, alpha).unwrap().steady();
         println!(
-            "alpha {alpha}: T_s MD {:.5} +- {:.1e}, DSMC(chi) {:.5} +- {:.1e}, DSMC(1) {:.5}; P~xy MD {:.4} DSMC(chi) {:.4} Grad {:.4}; \
+            "alpha {alpha}: T_s MD {:.5} +- {:.1e}, DSMC(chi) {:.5} +- {:.1e}, DSMC(1) {:.5}; P~xy MD {:.4} DSMC(chi) {:.4} \
+            Grad {:.4}; \
              P~yy MD {:.4} DSMC(chi) {:.4} Grad {:.4}; <c^4> MD {:.4} +- {:.1e} DSMC(chi) {:.4} +- {:.1e}",
             md[0].0,
             md[0].1,

@@ -3,7 +3,6 @@
 
 use proptest::prelude::*;
 use sim::{Engine, RunSpec, SampleEvery, SimError, SystemParams};
-use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
 fn spec(engine: Engine, system: SystemParams) -> RunSpec {
@@ -86,51 +85,5 @@ fn the_limits_are_enforced_before_allocation() {
         assert!(matches!(&e, SimError::InvalidParameter { name: n, .. } if *n == name), "{bad:?}: {e}");
     }
     let cfg = sim::edmd::Config { cell_width: f64::NAN, ..Default::default() };
-    assert!(matches!(
-        sim::edmd::System::<sim::edmd::queue::CalendarQueue>::with_config(&ok, 1, cfg),
-        Err(SimError::InvalidParameter { name: "cell_width", .. })
-    ));
-}
-
-fn bounded(bin: &str, args: &[&str]) -> Output {
-    let mut child =
-        Command::new(bin).args(args).stdout(std::process::Stdio::piped()).stderr(std::process::Stdio::piped()).spawn().unwrap();
-    let start = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if start.elapsed() > Duration::from_secs(30) {
-            child.kill().unwrap();
-            panic!("{bin} {args:?} still running after 30 s");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    child.wait_with_output().unwrap()
-}
-
-#[test]
-fn the_bench_binaries_have_help_and_clean_errors() {
-    let edmd = env!("CARGO_BIN_EXE_edmd-bench");
-    let dsmc = env!("CARGO_BIN_EXE_dsmc-bench");
-    let stress = env!("CARGO_BIN_EXE_edmd-stress");
-    for (bin, args) in [(edmd, ["--help"]), (dsmc, ["--help"]), (stress, ["--help"])] {
-        let out = bounded(bin, &args);
-        assert!(out.status.success() && String::from_utf8_lossy(&out.stdout).contains("--"), "{bin} --help");
-    }
-    for (bin, args, needle) in [
-        (edmd, vec!["--density", "0"], "density"),
-        (edmd, vec!["--alpha", "1.5"], "alpha"),
-        (edmd, vec!["--alpha", "NaN"], "alpha"),
-        (edmd, vec!["--n", "100000000000"], "n_particles"),
-        (edmd, vec!["--collisions-per-particle", "NaN"], "--collisions-per-particle"),
-        (edmd, vec!["--queue", "bogus"], "calendar, tree"),
-        (dsmc, vec!["--shear-rate", "1e300"], "shear_rate"),
-        (dsmc, vec!["--collisions-per-particle", "NaN"], "--collisions-per-particle"),
-        (stress, vec!["--bogus"], "unknown argument"),
-    ] {
-        let out = bounded(bin, &args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        let code = out.status.code();
-        assert!(matches!(code, Some(1) | Some(2)), "{bin} {args:?}: exit {code:?}: {err}");
-        assert!(err.contains(needle) && !err.contains("panicked") && !err.contains("internal engine error"), "{args:?}: {err}");
-        assert!(out.stdout.is_empty(), "{args:?}: no JSON on an error");
-    }
+    assert!(matches!(sim::edmd::System::with_config(&ok, 1, cfg), Err(SimError::InvalidParameter { name: "cell_width", .. })));
 }

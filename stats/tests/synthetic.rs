@@ -387,6 +387,8 @@ fn usf_two_time_at_lag_zero_equals_one_time_and_normalises() {
 }
 
 #[test]
+// The test checks `is_empty()` against `len() == 0` itself, so the comparison must stay.
+#[allow(clippy::len_zero)]
 fn pooled_totals_are_the_count_the_sums_and_the_packed_products_by_hand() {
     // k = 3, samples (1, 2, 3) and (4, 5, 6): count, sums of x_a, sums of x_a x_b for a <= b
     let pc = PooledCovariance { k: 3 };
@@ -401,6 +403,8 @@ fn pooled_totals_are_the_count_the_sums_and_the_packed_products_by_hand() {
 }
 
 #[test]
+// The test checks `is_empty()` against `len() == 0` itself, so the comparison must stay.
+#[allow(clippy::len_zero)]
 fn lagged_totals_by_hand() {
     // k = 1, lags 0 and 1, series 1, 2, 4: per lag the pair count, the late and early sums, and
     // the sum of late * early products

@@ -1,7 +1,8 @@
 //! The `measured` route's kernels: the σ-integrated collision kernel against the `bgmr04`
 //! closed form and against a brute-force sum over impact directions; the pair estimator of T_ij
 //! on velocities drawn from the Jenkins–Richman distribution against a quadrature of the same
-//! density, which in turn approaches the closed-form T_ij like ε³; and the route fed with the Jenkins–Richman inputs reproduces the `exact` route.
+//! density, which in turn approaches the closed-form T_ij like ε³; and the route fed with the
+//! Jenkins–Richman inputs reproduces the `exact` route.
 
 use rand::RngExt;
 use rand::SeedableRng;
@@ -44,9 +45,9 @@ fn kernel_matches_a_brute_force_sum_over_directions() {
                 continue;
             }
             let (p1, p2) = collide(c1, c2, s, alpha);
-            for i in 0..4 {
-                for j in 0..4 {
-                    want[i][j] += 2.0 * std::f64::consts::PI / m as f64
+            for (i, row) in want.iter_mut().enumerate() {
+                for (j, w) in row.iter_mut().enumerate() {
+                    *w += 2.0 * std::f64::consts::PI / m as f64
                         * sg
                         * (b_fn(i, p1.0, p1.1) * b_fn(j, p2.0, p2.1) - b_fn(i, c1.0, c1.1) * b_fn(j, c2.0, c2.1));
                 }

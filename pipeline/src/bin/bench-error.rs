@@ -20,9 +20,9 @@ use sim::Engine;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-/// Large arrays on transparent huge pages (faster for large systems; see `sim::huge_pages`).
+/// Large arrays on transparent huge pages (faster for large systems; see `host::huge_pages`).
 #[global_allocator]
-static ALLOC: sim::huge_pages::HugePageAlloc = sim::huge_pages::HugePageAlloc;
+static ALLOC: host::huge_pages::HugePageAlloc = host::huge_pages::HugePageAlloc;
 
 #[derive(Parser, Debug)]
 #[command(about = "Benchmark of run time against statistical error, EDMD vs DSMC")]
@@ -75,8 +75,10 @@ fn main() -> std::process::ExitCode {
     pipeline::cli::run_main(run)
 }
 
+// `!(w > 0.0)` deliberately also rejects a NaN window: NaN must fail the check.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 fn run() -> Result<()> {
-    sim::sigpipe::restore_default();
+    host::sigpipe::restore_default();
     let args = Args::parse();
     pipeline::cli::init_threads(args.threads)?;
     let alphas: Vec<f64> = parse_list(&args.alphas, "alpha")?;
@@ -120,7 +122,8 @@ fn run() -> Result<()> {
             let cpu: f64 = runs.iter().map(|m| m.cpu_seconds_total()).sum();
             let collisions: u64 = runs.iter().map(|m| m.total_collisions).sum();
             eprintln!(
-                "  {} alpha = {alpha}: {max_t} trajectories, transient {:.1} cpp, {:.3e} collisions, {cpu:.1} s CPU ({:.1} s wall), {:.3e} collisions / CPU s",
+                "  {} alpha = {alpha}: {max_t} trajectories, transient {:.1} cpp, {:.3e} collisions, {cpu:.1} s CPU ({:.1} s \
+                wall), {:.3e} collisions / CPU s",
                 be::engine_name(engine),
                 spec.transient_collisions_per_particle,
                 collisions as f64,
@@ -202,7 +205,8 @@ fn run() -> Result<()> {
                         let rel = p.stderr / p.value.abs();
                         writeln!(
                             sum,
-                            "cpu_to_1pct_scaled,{e},{},{qn},{:.4e},,window {w} cpp: {max_t} trajectories give {:.3}% in {:.2} CPU s; scaled with 1/sqrt(trajectories) -> {:.0} trajectories",
+                            "cpu_to_1pct_scaled,{e},{},{qn},{:.4e},,window {w} cpp: {max_t} trajectories give {:.3}% in {:.2} \
+                            CPU s; scaled with 1/sqrt(trajectories) -> {:.0} trajectories",
                             g.alpha,
                             be::cpu_scaled_to(p.cpu, rel, 0.01),
                             100.0 * rel,

@@ -70,7 +70,7 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run() -> Result<()> {
-    sim::sigpipe::restore_default();
+    host::sigpipe::restore_default();
     let args = Args::parse();
     let mut configs = plot::figure_configs(&args.figures_dir)?;
     if !args.figures.is_empty() {

@@ -80,7 +80,7 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run() -> Result<()> {
-    sim::sigpipe::restore_default();
+    host::sigpipe::restore_default();
     let a = Args::parse();
     let opts = Options {
         src: a.src,

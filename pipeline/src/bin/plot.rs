@@ -47,7 +47,7 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run() -> Result<()> {
-    sim::sigpipe::restore_default();
+    host::sigpipe::restore_default();
     let args = Args::parse();
     let mut figs: Vec<(String, PathBuf, PlotSpec)> = Vec::new();
     if args.figures.is_empty() {

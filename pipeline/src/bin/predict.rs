@@ -62,7 +62,7 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run() -> Result<()> {
-    sim::sigpipe::restore_default();
+    host::sigpipe::restore_default();
     let args = Args::parse();
     let _profile_does_not_matter = args.profile;
     if let Some(path) = &args.config {
@@ -76,7 +76,8 @@ fn run() -> Result<()> {
         for (i, a) in specs.iter().enumerate() {
             if let Some(b) = specs[..i].iter().find(|b| b.name == a.name && **b != *a) {
                 bail!(
-                    "two figure configs define different [theory] tables named `{}`; give one a distinct theory.name ({:?} vs {:?})",
+                    "two figure configs define different [theory] tables named `{}`; give one a distinct theory.name ({:?} vs \
+                    {:?})",
                     a.name,
                     a,
                     b

@@ -47,7 +47,7 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run() -> Result<()> {
-    sim::sigpipe::restore_default();
+    host::sigpipe::restore_default();
     let args = Args::parse();
     init_threads(args.threads)?;
     let figs = Figures::load(&args.sel.figures_dir)?;
@@ -136,7 +136,8 @@ fn report(r: &JobReduction) {
         }
     };
     eprintln!(
-        "reduce: {} alpha {:.4}: {} of {} trajectories used ({} unstable, {} failed, {} missing); T_s = {:.6} +- {:.1e}, B22_0{which} = {:.4} +- {:.4}",
+        "reduce: {} alpha {:.4}: {} of {} trajectories used ({} unstable, {} failed, {} missing); T_s = {:.6} +- {:.1e}, \
+        B22_0{which} = {:.4} +- {:.4}",
         r.run,
         r.alpha,
         r.used,
@@ -167,7 +168,8 @@ fn report(r: &JobReduction) {
         );
     }
     eprintln!(
-        "        transient {:.1}/lambda_2 = {:.2} s: start mismatch {:+.2e} -> expected residual {:+.1e}; window drift (T_1st - T_2nd)/T = {:+.2e} +- {:.1e} (z = {:+.2}) {}",
+        "        transient {:.1}/lambda_2 = {:.2} s: start mismatch {:+.2e} -> expected residual {:+.1e}; window drift (T_1st - \
+        T_2nd)/T = {:+.2e} +- {:.1e} (z = {:+.2}) {}",
         t.transient_relaxation_times,
         t.transient_s,
         t.start_mismatch,

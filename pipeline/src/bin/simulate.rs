@@ -22,9 +22,9 @@ use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
 
-/// Large arrays on transparent huge pages (faster for large systems; see `sim::huge_pages`).
+/// Large arrays on transparent huge pages (faster for large systems; see `host::huge_pages`).
 #[global_allocator]
-static ALLOC: sim::huge_pages::HugePageAlloc = sim::huge_pages::HugePageAlloc;
+static ALLOC: host::huge_pages::HugePageAlloc = host::huge_pages::HugePageAlloc;
 
 #[derive(Parser, Debug)]
 #[command(about = "Simulate the runs the figures need (cached, resumable, shardable)")]
@@ -135,7 +135,7 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run() -> Result<()> {
-    sim::sigpipe::restore_default();
+    host::sigpipe::restore_default();
     let args = Args::parse();
     init_threads(args.threads)?;
     let figs = Figures::load(&args.sel.figures_dir)?;
@@ -164,7 +164,8 @@ fn run() -> Result<()> {
     let (tasks, summary) = simulate::pending_tasks(&jobs, args.shard);
 
     eprintln!(
-        "simulate: profile {}, figures {}, shard {}/{}: {} runs x alphas = {} jobs; trajectories: {} cached, {} failed earlier, {} to run{}",
+        "simulate: profile {}, figures {}, shard {}/{}: {} runs x alphas = {} jobs; trajectories: {} cached, {} failed earlier, \
+        {} to run{}",
         args.sel.profile.name(),
         chosen.iter().map(|f| f.name.as_str()).collect::<Vec<_>>().join(","),
         args.shard.k,
@@ -179,7 +180,8 @@ fn run() -> Result<()> {
     for j in &jobs {
         let i = &j.manifest.info;
         eprintln!(
-            "  {:<12} alpha {:.4}  N {:>5}  T_start {:.5}  transient {:.1} cpp = {:.2} s = {:.1}/lambda_2  window {:.0} cpp  dt {:.4}  -> {}",
+            "  {:<12} alpha {:.4}  N {:>5}  T_start {:.5}  transient {:.1} cpp = {:.2} s = {:.1}/lambda_2  window {:.0} cpp  dt \
+            {:.4}  -> {}",
             j.run,
             j.alpha,
             j.spec.system.n_particles,
@@ -231,7 +233,8 @@ fn run() -> Result<()> {
     bar.pb.finish_and_clear();
     let secs = bar.start.elapsed().as_secs_f64();
     eprintln!(
-        "simulate: {} trajectories written, {} failed, {:.3e} collisions in {:.1} s ({:.3e} collisions/s, {} threads, {} build of the engines' hot loops)",
+        "simulate: {} trajectories written, {} failed, {:.3e} collisions in {:.1} s ({:.3e} collisions/s, {} threads, {} build \
+        of the engines' hot loops)",
         out.written,
         out.failures.len(),
         out.collisions as f64,
@@ -249,7 +252,8 @@ fn run() -> Result<()> {
     }
     if !out.failures.is_empty() {
         anyhow::bail!(
-            "{} of {} trajectories failed in the engine (markers traj-NNNNN.failed.toml beside them; `reduce` reports them as n_failed); \
+            "{} of {} trajectories failed in the engine (markers traj-NNNNN.failed.toml beside them; `reduce` reports them as \
+            n_failed); \
              a failure is deterministic and is not retried",
             out.failures.len(),
             tasks.len()

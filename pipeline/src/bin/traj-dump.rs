@@ -10,7 +10,7 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run() -> Result<()> {
-    sim::sigpipe::restore_default();
+    host::sigpipe::restore_default();
     let path = std::env::args_os().nth(1).context("usage: traj-dump FILE.parquet")?;
     let (tr, id, _) = read_trajectory(path.as_ref())?;
     let mut out = std::io::stdout().lock();

@@ -2,7 +2,7 @@
 //! referenced by name from the figure configs.
 
 use super::{ConfigError, Profile, grid::check_unique, parse_toml};
-use crate::units::{BOLTZMANN_COLLISIONS_PER_S, enskog_chi_disks, packing_fraction};
+use crate::units::{BOLTZMANN_COLLISIONS_PER_S, enskog_chi, packing_fraction};
 use serde::Deserialize;
 use sim::Engine;
 use std::collections::BTreeMap;
@@ -75,7 +75,7 @@ impl RunDef {
     /// collisions per particle and s; an estimate, not a measurement.
     pub fn collisions_per_s(&self) -> f64 {
         let enhancement = match self.engine {
-            Engine::Edmd => enskog_chi_disks(packing_fraction(self.density)),
+            Engine::Edmd => enskog_chi(packing_fraction(self.density)),
             Engine::Dsmc => self.collision_rate_factor,
         };
         BOLTZMANN_COLLISIONS_PER_S * enhancement
@@ -133,15 +133,15 @@ impl RunsFile {
             )
         })?;
         for (p, t) in [(Profile::Paper, &base.paper), (Profile::Quick, &base.quick)] {
-            if let Some(t) = t {
-                if t.paper.is_some() || t.quick.is_some() {
-                    return Err(ConfigError::invalid(
-                        file,
-                        format!("runs.{name}.{}", p.name()),
-                        "a nested profile table",
-                        "run keys only (profile tables do not nest)",
-                    ));
-                }
+            if let Some(t) = t
+                && (t.paper.is_some() || t.quick.is_some())
+            {
+                return Err(ConfigError::invalid(
+                    file,
+                    format!("runs.{name}.{}", p.name()),
+                    "a nested profile table",
+                    "run keys only (profile tables do not nest)",
+                ));
             }
         }
         let over = match profile {

@@ -176,6 +176,8 @@ fn rel(a: f64, b: f64, floor: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(floor)
 }
 
+// `!(v <= limit)` deliberately also reports NaN as moved: NaN must fail the check.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 pub fn compare(reference: &[Row], fresh: &[Row], rules: &Rules) -> Comparison {
     let (r, n) = (group(reference), group(fresh));
     let mut c = Comparison::default();

@@ -41,12 +41,11 @@ pub fn overlay(name: &str, spec: &PlotSpec, reference: &[Row], fresh: &[Row], fi
             }));
             fresh_series.extend(series_from_rows(&key, s.label().to_string(), style, fresh));
             for f in findings {
-                if let Finding::Moved { series: k, index, .. } | Finding::XMoved { series: k, index, .. } = f {
-                    if *k == key {
-                        if let Some(r) = fresh.iter().filter(|r| r.series == key).nth(*index) {
-                            moved.push(Point { x: r.x, y: r.y, err: None });
-                        }
-                    }
+                if let Finding::Moved { series: k, index, .. } | Finding::XMoved { series: k, index, .. } = f
+                    && *k == key
+                    && let Some(r) = fresh.iter().filter(|r| r.series == key).nth(*index)
+                {
+                    moved.push(Point { x: r.x, y: r.y, err: None });
                 }
             }
         }
@@ -94,8 +93,10 @@ pub fn svg_overlay(reference: &str, fresh: &str) -> String {
     };
     format!(
         "{size}\n<defs>\
-         <filter id=\"red\"><feColorMatrix type=\"matrix\" values=\"0 0 0 0 1  0 0 0 0 0  0 0 0 0 0  -0.33 -0.33 -0.33 1 0\"/></filter>\
-         <filter id=\"blue\"><feColorMatrix type=\"matrix\" values=\"0 0 0 0 0  0 0 0 0 0  0 0 0 0 1  -0.33 -0.33 -0.33 1 0\"/></filter>\
+         <filter id=\"red\"><feColorMatrix type=\"matrix\" values=\"0 0 0 0 1  0 0 0 0 0  0 0 0 0 0  -0.33 -0.33 -0.33 1 \
+         0\"/></filter>\
+         <filter id=\"blue\"><feColorMatrix type=\"matrix\" values=\"0 0 0 0 0  0 0 0 0 0  0 0 0 0 1  -0.33 -0.33 -0.33 1 \
+         0\"/></filter>\
          </defs>\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n\
          <g filter=\"url(#red)\" opacity=\"0.6\">{}</g>\n<g filter=\"url(#blue)\" opacity=\"0.6\">{}</g>\n</svg>\n",
         body(reference),

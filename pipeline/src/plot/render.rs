@@ -17,6 +17,9 @@ use super::resolve::{Figure, Panel, Series};
 use super::spec::LegendPos;
 use super::ticks::{Scale, ticks};
 
+/// One laid-out run of a label: its text, offset along the text, shift across it and size.
+type LaidRun = (String, f64, f64, f64);
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Level {
     Normal,
@@ -119,7 +122,7 @@ impl<DB: DrawingBackend> Pen<'_, DB> {
     }
     /// Lays out a label with `_{…}` / `^{…}` markup: each run with its offset along the text, its
     /// shift across it (towards the text's "down") and its size; and the total advance.
-    fn layout(&self, text: &str, size: f64) -> Result<(Vec<(String, f64, f64, f64)>, f64), PlotError> {
+    fn layout(&self, text: &str, size: f64) -> Result<(Vec<LaidRun>, f64), PlotError> {
         let mut out = Vec::new();
         let (mut adv, mut sub_start, mut sub_w) = (0.0, None::<f64>, 0.0f64);
         for (run, level) in rich(text) {
@@ -240,7 +243,7 @@ fn clip(f: &Frame, a: (f64, f64), b: (f64, f64)) -> Option<((f64, f64), (f64, f6
             }
         }
     }
-    (t0 <= t1).then(|| ((a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)))
+    (t0 <= t1).then_some(((a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)))
 }
 
 /// Splits a polyline into visible runs (clipped to the frame, non-finite points break it).
@@ -365,6 +368,8 @@ fn draw_marker<DB: DrawingBackend>(
     }
 }
 
+// `!(e > 0.0)` deliberately also skips NaN error bars.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 fn draw_points<DB: DrawingBackend>(pen: &Pen<DB>, f: &Frame, s: &Series) -> Result<(), PlotError> {
     let st = &s.style;
     let (m, filled) = st.marker.unwrap_or((MarkerKind::Circle, true));

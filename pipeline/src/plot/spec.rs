@@ -182,14 +182,16 @@ impl PlotSpec {
         }
     }
 
+    // The negated comparisons (`!(a < b)`) deliberately also reject NaN: NaN must fail the checks.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     fn validate(&self) -> Result<(), String> {
         if self.panels.is_empty() || self.panels.len() > 2 {
             return Err(format!("panel: {} panels given, allowed 1 or 2", self.panels.len()));
         }
-        if let Some([w, h]) = self.size {
-            if !(200..=4000).contains(&w) || !(150..=4000).contains(&h) {
-                return Err(format!("size: [{w}, {h}] outside [200..4000, 150..4000] px"));
-            }
+        if let Some([w, h]) = self.size
+            && (!(200..=4000).contains(&w) || !(150..=4000).contains(&h))
+        {
+            return Err(format!("size: [{w}, {h}] outside [200..4000, 150..4000] px"));
         }
         for (i, p) in self.panels.iter().enumerate() {
             let at = format!("panel[{i}]");
@@ -218,10 +220,10 @@ impl PlotSpec {
                     }
                     _ => {}
                 }
-                if let Some(a) = s.alpha() {
-                    if !(a > 0.0 && a <= 1.0) {
-                        return Err(format!("{at}.alpha: {a} outside (0, 1]"));
-                    }
+                if let Some(a) = s.alpha()
+                    && !(a > 0.0 && a <= 1.0)
+                {
+                    return Err(format!("{at}.alpha: {a} outside (0, 1]"));
                 }
                 if let SeriesSpec::Slope { x_span, anchor_y, anchor_quantity, anchor_factor, .. } = s {
                     if !(x_span[0] < x_span[1]) {
@@ -230,10 +232,10 @@ impl PlotSpec {
                     if anchor_y.is_some() == anchor_quantity.is_some() {
                         return Err(format!("{at}: give exactly one of anchor_y and anchor_quantity"));
                     }
-                    if let Some(f) = anchor_factor {
-                        if !(*f > 0.0 && f.is_finite()) {
-                            return Err(format!("{at}.anchor_factor: {f} must be positive"));
-                        }
+                    if let Some(f) = anchor_factor
+                        && !(*f > 0.0 && f.is_finite())
+                    {
+                        return Err(format!("{at}.anchor_factor: {f} must be positive"));
                     }
                 }
                 if let Some(c) = match s {

@@ -55,10 +55,10 @@ impl Tables {
         for f in expand(theory)? {
             for r in read_theory_file(&f)? {
                 let key = (r.route.clone(), r.quantity.clone(), r.alpha.to_bits(), r.s.map(f64::to_bits));
-                if let Some(old) = th.insert(key, (r.clone(), f.clone())) {
-                    if old.0.value.to_bits() != r.value.to_bits() {
-                        return Err(conflict(&f, &old.1, &format!("{r:?}"), old.0.value, r.value));
-                    }
+                if let Some(old) = th.insert(key, (r.clone(), f.clone()))
+                    && old.0.value.to_bits() != r.value.to_bits()
+                {
+                    return Err(conflict(&f, &old.1, &format!("{r:?}"), old.0.value, r.value));
                 }
             }
             t.files.push(f);
@@ -67,10 +67,10 @@ impl Tables {
         for f in expand(reduced)? {
             for r in read_reduced_file(&f)? {
                 let key = (r.source.clone(), r.quantity.clone(), r.alpha.to_bits(), r.s.map(f64::to_bits));
-                if let Some(old) = re.insert(key, (r.clone(), f.clone())) {
-                    if old.0 != r {
-                        return Err(conflict(&f, &old.1, &format!("{r:?}"), old.0.value, r.value));
-                    }
+                if let Some(old) = re.insert(key, (r.clone(), f.clone()))
+                    && old.0 != r
+                {
+                    return Err(conflict(&f, &old.1, &format!("{r:?}"), old.0.value, r.value));
                 }
             }
             t.files.push(f);
@@ -208,7 +208,7 @@ mod tests {
         std::fs::write(&b, body).unwrap();
         let red = dir.join("r.csv");
         std::fs::write(&red, "source,alpha,quantity,s,value,stderr,n_traj\nmd,0.9,B22_0,,1.3,0.02,300\n").unwrap();
-        let t = Tables::read(&[dir.join("a.csv"), b.clone()], &[red.clone()]).unwrap();
+        let t = Tables::read(&[dir.join("a.csv"), b.clone()], std::slice::from_ref(&red)).unwrap();
         assert_eq!(t.theory.len(), 2);
         assert_eq!(t.theory.iter().find(|r| r.s.is_none()).unwrap().value, 1.25);
         assert_eq!(t.reduced[0].n_traj, 300);

@@ -22,7 +22,7 @@ pub fn encode(bytes: &[u8]) -> String {
 /// Strict decoder: length a multiple of 4, padding only at the end, no whitespace.
 pub fn decode(text: &str) -> Result<Vec<u8>, String> {
     let t = text.as_bytes();
-    if t.len() % 4 != 0 {
+    if !t.len().is_multiple_of(4) {
         return Err(format!("base64 length {} is not a multiple of 4", t.len()));
     }
     let val = |c: u8| ALPHABET.iter().position(|&a| a == c).map(|p| p as u32);

@@ -503,7 +503,8 @@ fn first_difference(page: &str, fresh: &str) -> String {
         s[lo..hi].replace('\n', " ")
     };
     format!(
-        "the page is not what its inputs render to (page {} bytes, fresh render {} bytes); first difference at byte {at}:\n  page:  …{}…\n  fresh: …{}…",
+        "the page is not what its inputs render to (page {} bytes, fresh render {} bytes); first difference at byte {at}:\n  \
+        page:  …{}…\n  fresh: …{}…",
         page.len(),
         fresh.len(),
         around(page),
@@ -517,7 +518,10 @@ mod tests {
 
     #[test]
     fn finds_tagged_elements_and_attributes() {
-        let h = r#"<p>x <span class="num" data-kind="alpha" data-dp="2" data-value="0.8">0.80</span> and <li data-kind="verdict" data-k="3">a <b>3/4</b></li></p>"#;
+        let h = concat!(
+            r#"<p>x <span class="num" data-kind="alpha" data-dp="2" data-value="0.8">0.80</span> and "#,
+            r#"<li data-kind="verdict" data-k="3">a <b>3/4</b></li></p>"#
+        );
         let els = tagged(h);
         assert_eq!(els.len(), 2);
         assert_eq!(els[0].attrs["value"], "0.8");

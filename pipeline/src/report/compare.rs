@@ -172,6 +172,8 @@ impl Score {
 /// The replicate matrix `[group][lag]` of the curve `(source, quantity, alpha)` at the lags `s`,
 /// checked against the table: as many groups as trajectories, and the jackknife stderr of every
 /// lag equal to the table's (a replicate file from another run fails here).
+// `!(|a - b| <= tol)` deliberately also rejects NaN (e.g. a missing stderr): NaN must fail the check.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 fn curve_replicates(reps: &[ReplicateRow], p: &Pairing, alpha: f64, pts: &[&Point]) -> Result<Vec<Vec<f64>>, String> {
     let groups = pts[0].n_traj as usize;
     let mut m = vec![vec![f64::NAN; pts.len()]; groups];
@@ -201,7 +203,8 @@ fn curve_replicates(reps: &[ReplicateRow], p: &Pairing, alpha: f64, pts: &[&Poin
         let (a, b) = (cov[(j, j)].sqrt(), pt.stderr.unwrap_or(f64::NAN));
         if !((a - b).abs() <= 1e-8 * b.abs().max(1e-300)) {
             return Err(format!(
-                "jackknife table: {} at α = {alpha}, s = {:?}: replicates give stderr {a}, the table {b} (stale or foreign file: rerun `reduce`)",
+                "jackknife table: {} at α = {alpha}, s = {:?}: replicates give stderr {a}, the table {b} (stale or foreign \
+                file: rerun `reduce`)",
                 p.quantity, pt.s
             ));
         }

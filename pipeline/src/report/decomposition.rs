@@ -81,10 +81,12 @@ pub(super) fn decomposition_directive(ctx: &mut Ctx, d: &Directive) -> Result<St
         }
     }
     Ok(block(&format!(
-        "<table class=\"data decomposition\" id=\"decomposition\"><caption>Each gap MD − theory (route <code>{}</code>) in B_ij(0), \
+        "<table class=\"data decomposition\" id=\"decomposition\"><caption>Each gap MD − theory (route <code>{}</code>) in \
+        B_ij(0), \
          split by eq. defB into the one-particle part ⟨b_i b_j⟩ (MD against Jenkins–Richman) and the correlation part C_ij = \
          B_ij(0) − ⟨b_i b_j⟩ (MD, jackknifed as a difference, against the theory's C_ij of eq. cij). The two parts add up to the \
-         gap. z = gap / stderr(MD).</caption><thead><tr><th class=\"l\">B_ij(0)</th><th class=\"l\">α</th><th>gap in B_ij(0)</th><th>z</th>\
+         gap. z = gap / stderr(MD).</caption><thead><tr><th class=\"l\">B_ij(0)</th><th class=\"l\">α</th><th>gap in \
+         B_ij(0)</th><th>z</th>\
          <th>one-particle part</th><th>z</th><th>correlation part</th><th>z</th></tr></thead><tbody>{rows}</tbody></table>",
         text(&route)
     )))

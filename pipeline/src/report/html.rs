@@ -55,7 +55,8 @@ a { color: #1f4e8c; text-decoration: none; } a:hover { text-decoration: underlin
 code, pre { font-family: "DejaVu Sans Mono", Menlo, Consolas, monospace; font-size: 0.82em; }
 pre { background: #f6f6f4; border-left: 3px solid var(--light); padding: 0.6rem 0.8rem; overflow-x: auto; line-height: 1.35; }
 .abstract { margin: 1.2rem 2rem; font-size: 0.93rem; }
-nav.toc { font-size: 0.9rem; margin: 1.5rem 0 2rem; border-top: 1px solid var(--rule); border-bottom: 1px solid var(--rule); padding: 0.3rem 0 0.6rem; }
+nav.toc { font-size: 0.9rem; margin: 1.5rem 0 2rem;
+          border-top: 1px solid var(--rule); border-bottom: 1px solid var(--rule); padding: 0.3rem 0 0.6rem; }
 nav.toc h2 { font-size: 0.9rem; margin: 0.4rem 0; text-transform: uppercase; letter-spacing: 0.08em; counter-increment: none; }
 nav.toc ol { margin: 0; padding-left: 1.4rem; columns: 2; }
 figure.fig { margin: 1.6rem 0; text-align: center; }
@@ -72,12 +73,14 @@ th, td { padding: 0.18rem 0.55rem; text-align: right; white-space: nowrap; }
 th { font-weight: 600; } td.l, th.l { text-align: left; }
 td.z-bad { color: var(--bad); font-weight: 600; } td.z-ok { color: var(--ok); }
 .pm { color: var(--muted); }
-.verdict { border-left: 4px solid var(--light); padding: 0.3rem 0.9rem; margin: 0.8rem 0; font-size: 0.92rem; background: #fafaf8; }
+.verdict { border-left: 4px solid var(--light); padding: 0.3rem 0.9rem; margin: 0.8rem 0;
+           font-size: 0.92rem; background: #fafaf8; }
 .verdict ul { margin: 0.2rem 0; padding-left: 1.2rem; }
 .badge { display: inline-block; padding: 0 0.45em; border-radius: 3px; font-size: 0.8rem; font-weight: 600;
          letter-spacing: 0.03em; text-transform: uppercase; color: #fff; }
 .badge.agrees { background: var(--ok); } .badge.close { background: var(--mid); } .badge.differs { background: var(--bad); }
-.claim-ok { color: var(--ok); } .claim-part { color: var(--mid); font-weight: 600; } .claim-no { color: var(--bad); font-weight: 600; }
+.claim-ok { color: var(--ok); } .claim-part { color: var(--mid); font-weight: 600; }
+.claim-no { color: var(--bad); font-weight: 600; }
 ul.conclusions li { margin: 0.3rem 0; } p.reading { font-size: 0.95rem; }
 .warning { background: var(--warn-bg); border: 2px solid var(--mid); padding: 0.6rem 1rem; margin: 1rem 0; font-size: 0.9rem; }
 .missing { background: var(--warn-bg); border: 1px dashed var(--mid); padding: 0.4rem 0.8rem; font-size: 0.88rem; }

@@ -128,7 +128,17 @@ pub(super) fn md_span(path: &Path, r: &ReducedRow, field: &str, dp: usize) -> St
     span("value", &a, v, dp)
 }
 
-pub(super) fn th_span(path: &Path, route: &str, q: &str, alpha: f64, s: Option<f64>, on_grid: bool, v: f64, dp: usize) -> String {
+/// Where a theory value sits in its table: route, quantity, alpha and (two-time curves) s.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct ThAt<'a> {
+    pub route: &'a str,
+    pub q: &'a str,
+    pub alpha: f64,
+    pub s: Option<f64>,
+}
+
+pub(super) fn th_span(path: &Path, at: ThAt, on_grid: bool, v: f64, dp: usize) -> String {
+    let ThAt { route, q, alpha, s } = at;
     let mut a = vec![
         ("t", "theory".to_string()),
         ("table", path.display().to_string()),
@@ -319,7 +329,10 @@ fn th_cell(fig: &FigureInputs, m: &Model, pt: &compare::Point, theory: &[TheoryR
                     r.route == m.route && r.quantity == m.th_q && same(r.alpha, pt.alpha) && r.s.is_some_and(|g| same(g, s))
                 })
             });
-            format!("<td>{}</td>", th_span(&fig.theory_path, &m.route, &m.th_q, pt.alpha, pt.s, on_grid, v, 4))
+            format!(
+                "<td>{}</td>",
+                th_span(&fig.theory_path, ThAt { route: &m.route, q: &m.th_q, alpha: pt.alpha, s: pt.s }, on_grid, v, 4)
+            )
         }
         None => "<td>—</td>".into(),
     }
@@ -443,7 +456,8 @@ fn table_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> 
             .count();
         let subset = if ps.two_time {
             format!(
-                " Shown: the lags nearest to selected s; all {} lags enter the verdict. Theory interpolated in s (4-point Lagrange) where the MD lag is off its grid.",
+                " Shown: the lags nearest to selected s; all {} lags enter the verdict. Theory interpolated in s (4-point \
+                Lagrange) where the MD lag is off its grid.",
                 n_all
             )
         } else {
@@ -451,8 +465,10 @@ fn table_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> 
         };
         let id = format!("tab-{name}-{}{}", ps.quantity, ps.alpha.map(|a| format!("-{}", fixed(a, 2))).unwrap_or_default());
         out += &format!(
-            "<table class=\"data\" id=\"{}\"><caption><b>Table {num}{}.</b> {}{} from <code>{}</code> against theory from <code>{}</code>. \
-             z = (MD − theory)/stderr; |z| ≥ {Z_MARK} in red.{subset}{identical}</caption><thead>{head1}</tr>{head2}</tr></thead><tbody>{rows}</tbody></table>\n",
+            "<table class=\"data\" id=\"{}\"><caption><b>Table {num}{}.</b> {}{} from <code>{}</code> against theory from \
+            <code>{}</code>. \
+             z = (MD − theory)/stderr; |z| ≥ {Z_MARK} in \
+             red.{subset}{identical}</caption><thead>{head1}</tr>{head2}</tr></thead><tbody>{rows}</tbody></table>\n",
             attr(&id),
             text(&format!("·{qn}{at}")),
             text(&qn),
@@ -515,7 +531,8 @@ fn figure_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError>
         format!(" <em>Not reproduced:</em> {}", not_rep.iter().map(|n| text(n)).collect::<Vec<_>>().join(" "))
     };
     Ok(block(&format!(
-        "<figure class=\"fig\" id=\"{name}\">{img}{missing}<figcaption><b>Figure {}.</b> {}{nr}<span class=\"files\">{data}</span>{cap_file}</figcaption></figure>",
+        "<figure class=\"fig\" id=\"{name}\">{img}{missing}<figcaption><b>Figure {}.</b> {}{nr}<span \
+        class=\"files\">{data}</span>{cap_file}</figcaption></figure>",
         names::figure_number(&name),
         inline_md(&caption)
     )))
@@ -523,6 +540,9 @@ fn figure_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError>
 
 // ---------------------------------------------------------------------------------------------
 // Inline numbers
+
+/// A row found by [`lookup`]: its figure, s, value, stderr, and whether it is a reduced (MD) row.
+type Found<'c> = (&'c FigureInputs, Option<f64>, f64, Option<f64>, bool);
 
 /// The table rows holding `quantity` of `src` (`md` etc. from reduced tables, else a theory route).
 fn lookup<'c>(
@@ -532,7 +552,7 @@ fn lookup<'c>(
     src: &str,
     alpha: f64,
     s: Option<f64>,
-) -> Result<Option<(&'c FigureInputs, Option<f64>, f64, Option<f64>, bool)>, ReportError> {
+) -> Result<Option<Found<'c>>, ReportError> {
     let from = d.opts.get("from");
     for fig in ctx.figs.iter().filter(|f| from.is_none_or(|n| &f.name == n)) {
         let near = |rs: Option<f64>| match (s, rs) {
@@ -612,7 +632,7 @@ fn value_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> 
             .as_ref()
             .and_then(|t| t.iter().find(|r| r.route == src && r.quantity == q && same(r.alpha, alpha)).map(|r| r.alpha))
             .unwrap_or(alpha);
-        Ok(th_span(&fig.theory_path, src, q, alpha_row, rs, true, v, dp))
+        Ok(th_span(&fig.theory_path, ThAt { route: src, q, alpha: alpha_row, s: rs }, true, v, dp))
     }
 }
 
@@ -761,8 +781,8 @@ fn routes_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError>
         );
         r += &format!(
             "<td>{}</td><td>{}</td>",
-            th_span(&fig.theory_path, &a, &q, alpha, s, true, va, 4),
-            th_span(&fig.theory_path, &b, &q, alpha, s, true, vb, 4)
+            th_span(&fig.theory_path, ThAt { route: &a, q: &q, alpha, s }, true, va, 4),
+            th_span(&fig.theory_path, ThAt { route: &b, q: &q, alpha, s }, true, vb, 4)
         );
         let mut at = vec![
             ("table", fig.theory_path.display().to_string()),
@@ -833,8 +853,11 @@ fn routes_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError>
     }
     let first = if two_time { "s" } else { "α" };
     Ok(block(&format!(
-        "<table class=\"data\"><caption>{} by route <code>{a}</code> against <code>{b}</code>{}, from <code>{}</code>; Δ = {a}/{b} − 1. \
-         z = (MD − theory)/stderr under each route.</caption><thead><tr><th class=\"l\">{first}</th><th>{a}</th><th>{b}</th><th>Δ (%)</th><th>MD</th><th>z ({a})</th><th>z ({b})</th></tr></thead><tbody>{rows}</tbody></table>",
+        "<table class=\"data\"><caption>{} by route <code>{a}</code> against <code>{b}</code>{}, from <code>{}</code>; Δ = \
+        {a}/{b} − 1. \
+         z = (MD − theory)/stderr under each route.</caption><thead><tr><th \
+         class=\"l\">{first}</th><th>{a}</th><th>{b}</th><th>Δ (%)</th><th>MD</th><th>z ({a})</th><th>z \
+         ({b})</th></tr></thead><tbody>{rows}</tbody></table>",
         text(&qn),
         alpha.map(|x| format!(" at α = {}", fixed(x, 2))).unwrap_or_default(),
         text(&fig.theory_path.display().to_string())
@@ -916,8 +939,10 @@ fn timings_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError
         );
     }
     Ok(block(&format!(
-        "<table class=\"data timings\"><caption>Wall time of each stage (its longest successful run: the cost from scratch; runs that hit the cache are shorter), from <code>{}</code>, measured on this machine ({} logical CPUs).</caption>\
-         <thead><tr><th class=\"l\">stage</th><th>seconds</th><th>minutes</th><th class=\"l\">status</th></tr></thead><tbody>{rows}</tbody></table>",
+        "<table class=\"data timings\"><caption>Wall time of each stage (its longest successful run: the cost from scratch; \
+        runs that hit the cache are shorter), from <code>{}</code>, measured on this machine ({} logical CPUs).</caption>\
+         <thead><tr><th class=\"l\">stage</th><th>seconds</th><th>minutes</th><th \
+             class=\"l\">status</th></tr></thead><tbody>{rows}</tbody></table>",
         text(&timings_path(ctx.opts).display().to_string()),
         mach.nproc
     )))
@@ -977,13 +1002,15 @@ fn provenance_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportEr
     let mut rows = String::new();
     for (p, h) in &hashes {
         rows += &format!(
-            "<tr><td class=\"l\"><code>{}</code></td><td class=\"l hash\"><span data-kind=\"blake3\" data-file=\"{}\">{h}</span></td></tr>",
+            "<tr><td class=\"l\"><code>{}</code></td><td class=\"l hash\"><span data-kind=\"blake3\" \
+            data-file=\"{}\">{h}</span></td></tr>",
             text(&p.display().to_string()),
             attr(&p.display().to_string())
         );
     }
     s += &format!(
-        "<table class=\"meta\"><caption>blake3 of each figure config.</caption><thead><tr><th class=\"l\">config</th><th class=\"l\">blake3</th></tr></thead><tbody>{rows}</tbody></table>"
+        "<table class=\"meta\"><caption>blake3 of each figure config.</caption><thead><tr><th class=\"l\">config</th><th \
+        class=\"l\">blake3</th></tr></thead><tbody>{rows}</tbody></table>"
     );
     // runs and seeds
     let mut rows = String::new();
@@ -1006,7 +1033,8 @@ fn provenance_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportEr
                 Err(e) => (format!("(no key: {e})"), String::new()),
             };
             rows += &format!(
-                "<tr><td class=\"l\"><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l hash\">{}</td><td class=\"l\">{}</td></tr>",
+                "<tr><td class=\"l\"><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"l \
+                hash\">{}</td><td class=\"l\">{}</td></tr>",
                 text(name),
                 fixed(alpha, 2),
                 run.n_particles,
@@ -1020,9 +1048,11 @@ fn provenance_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportEr
     }
     s += &format!(
         "<table class=\"meta\"><caption>Simulation runs of profile <code>{}</code> (<code>{}</code>): trajectory i at α has seed \
-         <code>trajectory_seed(base_seed, α, i)</code> (blake3, <code>pipeline::cache</code>), independent of thread count and sharding; \
+         <code>trajectory_seed(base_seed, α, i)</code> (blake3, <code>pipeline::cache</code>), independent of thread count and \
+         sharding; \
          the run key hashes physics, numerics, seed and engine version.</caption>\
-         <thead><tr><th class=\"l\">run</th><th>α</th><th>N</th><th>traj.</th><th>base seed</th><th>seed of traj. 0</th><th class=\"l\">run key</th><th class=\"l\">cache</th></tr></thead><tbody>{rows}</tbody></table>",
+         <thead><tr><th class=\"l\">run</th><th>α</th><th>N</th><th>traj.</th><th>base seed</th><th>seed of traj. 0</th><th \
+             class=\"l\">run key</th><th class=\"l\">cache</th></tr></thead><tbody>{rows}</tbody></table>",
         opts.profile.name(),
         text(&opts.figures_dir.join("runs.toml").display().to_string())
     );
@@ -1033,7 +1063,8 @@ fn provenance_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportEr
             let h = std::fs::read(p).map(|b| blake3::hash(&b).to_hex().to_string());
             rows += &match h {
                 Ok(h) => format!(
-                    "<tr><td class=\"l\"><code>{}</code></td><td class=\"l hash\"><span data-kind=\"blake3\" data-file=\"{}\">{h}</span></td></tr>",
+                    "<tr><td class=\"l\"><code>{}</code></td><td class=\"l hash\"><span data-kind=\"blake3\" \
+                    data-file=\"{}\">{h}</span></td></tr>",
                     text(&p.display().to_string()),
                     attr(&p.display().to_string())
                 ),
@@ -1045,7 +1076,8 @@ fn provenance_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportEr
         }
     }
     s += &format!(
-        "<table class=\"meta\"><caption>blake3 of each table the numbers above were read from.</caption><thead><tr><th class=\"l\">table</th><th class=\"l\">blake3</th></tr></thead><tbody>{rows}</tbody></table>"
+        "<table class=\"meta\"><caption>blake3 of each table the numbers above were read from.</caption><thead><tr><th \
+        class=\"l\">table</th><th class=\"l\">blake3</th></tr></thead><tbody>{rows}</tbody></table>"
     );
     s += "</div>";
     Ok(block(&s))
@@ -1217,6 +1249,25 @@ fn engine_versions() -> String {
     format!("EDMD v{}, DSMC v{}", sim::EDMD_VERSION, sim::DSMC_VERSION)
 }
 
+/// Reads one of a figure's tables if it exists; a table the figure asks for but that is absent is
+/// recorded in `missing` (reported together), not an immediate error.
+fn load_table<T>(
+    path: &Path,
+    wanted: bool,
+    what: &str,
+    figure: &str,
+    missing: &mut Vec<String>,
+    read: impl Fn(&Path) -> Result<Vec<T>, table::TableError>,
+) -> Result<Option<Vec<T>>, ReportError> {
+    if path.is_file() {
+        return read(path).map(Some).map_err(|e| ReportError::Input(e.to_string()));
+    }
+    if wanted {
+        missing.push(format!("{} (or .csv): {what} table of {figure} — run `make figures`", path.display()));
+    }
+    Ok(None)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1239,23 +1290,4 @@ mod tests {
         assert_eq!(toc, vec![("one".to_string(), "One".to_string()), ("one-2".to_string(), "One".to_string())]);
         assert!(h.contains("<h2 id=\"one-2\">"), "{h}");
     }
-}
-
-/// Reads one of a figure's tables if it exists; a table the figure asks for but that is absent is
-/// recorded in `missing` (reported together), not an immediate error.
-fn load_table<T>(
-    path: &Path,
-    wanted: bool,
-    what: &str,
-    figure: &str,
-    missing: &mut Vec<String>,
-    read: impl Fn(&Path) -> Result<Vec<T>, table::TableError>,
-) -> Result<Option<Vec<T>>, ReportError> {
-    if path.is_file() {
-        return read(path).map(Some).map_err(|e| ReportError::Input(e.to_string()));
-    }
-    if wanted {
-        missing.push(format!("{} (or .csv): {what} table of {figure} — run `make figures`", path.display()));
-    }
-    Ok(None)
 }

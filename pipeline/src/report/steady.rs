@@ -13,7 +13,7 @@ use super::numbers::{fixed, span};
 use super::render::{Ctx, md_cells, tmpl};
 use crate::quantity::COLLISION_RATE;
 use crate::table::ReducedRow;
-use crate::units::{BOLTZMANN_COLLISIONS_PER_S, enskog_chi_disks, packing_fraction};
+use crate::units::{BOLTZMANN_COLLISIONS_PER_S, enskog_chi, packing_fraction};
 use theory::{Conditions, Quantity, Route};
 
 /// (reduced quantity, theory quantity, label).
@@ -70,7 +70,7 @@ pub(super) fn steady_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, R
     };
     let run = ctx.config.runs.resolve(&fig.config.runs[0], ctx.opts.profile).map_err(|e| ReportError::Input(e.to_string()))?;
     let (density, cond) = (run.density, Conditions { density: run.density, shear_rate: run.shear_rate });
-    let chi = enskog_chi_disks(packing_fraction(density));
+    let chi = enskog_chi(packing_fraction(density));
     let find = |src: &str, q: &str, a: f64| reduced.iter().find(|r| r.source == src && r.quantity == q && same(r.alpha, a));
     let mut rows = String::new();
     for &a in &alphas {
@@ -97,10 +97,13 @@ pub(super) fn steady_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, R
     }
     Ok(block(&format!(
         "<table class=\"data steady\" id=\"steady-state\"><caption>The steady state of the runs, from <code>{}</code> \
-         (a = {}, n = {}). Theory (computed by the <code>theory</code> crate when the page is built): the Boltzmann equation with Grad's closure and the Jenkins–Richman distribution (routes <code>paper</code>, O(ε²), and \
+         (a = {}, n = {}). Theory (computed by the <code>theory</code> crate when the page is built): the Boltzmann equation \
+         with Grad's closure and the Jenkins–Richman distribution (routes <code>paper</code>, O(ε²), and \
          <code>exact</code>). At n = {} the Enskog factor of the equilibrium fluid is χ = {} (packing \
-         fraction {}): the collision rate alone would put MD's T_s at T_s(Boltzmann)/χ², {} % below DSMC, and its collisions per unit s \
-         at χ times DSMC's; the last column shows what MD does. A Maxwellian gives √(2π) = {} collisions per particle per unit s. P is the kinetic part only (⟨V_iV_j⟩/T_s); MD's collisional \
+         fraction {}): the collision rate alone would put MD's T_s at T_s(Boltzmann)/χ², {} % below DSMC, and its collisions \
+         per unit s \
+         at χ times DSMC's; the last column shows what MD does. A Maxwellian gives √(2π) = {} collisions per particle per unit \
+         s. P is the kinetic part only (⟨V_iV_j⟩/T_s); MD's collisional \
          transfer is not included.</caption><thead><tr><th class=\"l\"></th><th class=\"l\">quantity</th><th>theory (paper)</th>\
          <th>theory (exact)</th><th>MD</th><th>DSMC</th><th>MD/DSMC − 1</th></tr></thead><tbody>{rows}</tbody></table>",
         text(&fig.reduced_path.display().to_string()),

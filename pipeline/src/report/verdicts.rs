@@ -9,7 +9,8 @@ use super::directive::Directive;
 use super::html::{attr, block, text};
 use super::numbers::{fixed, fmt_p, pct, repr, span};
 use super::render::{
-    Ctx, FigureInputs, Model, PointsSeries, key_span, md_cells, pairing, pairing_attrs, points_series, th_span, tmpl, z_span,
+    Ctx, FigureInputs, Model, PointsSeries, ThAt, key_span, md_cells, pairing, pairing_attrs, points_series, th_span, tmpl,
+    z_span,
 };
 use super::steady::md_reldiff_span;
 use super::{ReportError, names};
@@ -163,7 +164,8 @@ fn verdict_item(
         }
     };
     format!(
-        "<li data-kind=\"verdict\"{}><span class=\"badge {v}\">{v}</span> {src}{}{}{figure} against <em>{}</em>: {}; {} at {}; largest |z| = {worst} at {}{unscored}{claim_html}.</li>",
+        "<li data-kind=\"verdict\"{}><span class=\"badge {v}\">{v}</span> {src}{}{}{figure} against <em>{}</em>: {}; {} at {}; \
+        largest |z| = {worst} at {}{unscored}{claim_html}.</li>",
         attrs_html(&a),
         text(&qn),
         text(&at),
@@ -254,7 +256,8 @@ pub(super) fn verdict_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, 
         format!(" Of the paper's {} claim(s) about this figure, {held} hold(s) and {part} hold(s) in part.", claims.len())
     };
     Ok(block(&format!(
-        "<div class=\"verdict\" id=\"verdict-{name}{}\"><strong>Verdict (computed).</strong> {} Tolerance of this figure's claims: {}.{range}{summary}<ul>{items}</ul></div>",
+        "<div class=\"verdict\" id=\"verdict-{name}{}\"><strong>Verdict (computed).</strong> {} Tolerance of this figure's \
+        claims: {}.{range}{summary}<ul>{items}</ul></div>",
         if only.is_empty() { "" } else { "-only" },
         rule_text(),
         pct(tol)
@@ -342,7 +345,13 @@ fn detail_rows(fig: &FigureInputs, ps: &PointsSeries, reduced: &[ReducedRow], th
             th_cells += &match c.points.iter().find(|pt| same(pt.alpha, md.alpha)) {
                 Some(pt) if pt.theory.is_some() && pt.z.is_some() => format!(
                     "<td>{}</td><td>{}</td>",
-                    th_span(&fig.theory_path, route, &ps.quantity, pt.alpha, None, true, pt.theory.expect("some"), 4),
+                    th_span(
+                        &fig.theory_path,
+                        ThAt { route, q: &ps.quantity, alpha: pt.alpha, s: None },
+                        true,
+                        pt.theory.expect("some"),
+                        4,
+                    ),
                     z_span(fig, &p, pt.alpha, None, pt.z.expect("some"))
                 ),
                 _ => "<td>—</td><td>—</td>".into(),
@@ -371,7 +380,8 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
     let mut detail = String::new();
     let mut seen: Vec<String> = Vec::new();
     // (quantity, MD against DSMC, paper route against DSMC)
-    let mut reading: Vec<(String, compare::Verdict, Option<compare::Verdict>)> = Vec::new();
+    type Reading = (String, compare::Verdict, Option<compare::Verdict>);
+    let mut reading: Vec<Reading> = Vec::new();
     // (quantity, exact route against DSMC, measured route against DSMC, measured against exact)
     type MeasuredReading = (String, Option<compare::Verdict>, Option<compare::Verdict>, Option<compare::Verdict>);
     let mut measured_reading: Vec<MeasuredReading> = Vec::new();
@@ -471,19 +481,23 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
     if rows.is_empty() {
         return Err(tmpl(format!("{}: none of the figures has a quantity from both MD and DSMC", d.at())));
     }
-    let list = |pred: &dyn Fn(&(String, compare::Verdict, Option<compare::Verdict>)) -> bool| {
+    let list = |pred: &dyn Fn(&Reading) -> bool| {
         let v: Vec<String> = reading.iter().filter(|r| pred(r)).map(|r| text(&names::quantity(&r.0))).collect();
         if v.is_empty() { "none".to_string() } else { v.join(", ") }
     };
     use compare::Verdict::{Agrees, Close, Differs};
-    let shared = |r: &(String, compare::Verdict, Option<compare::Verdict>)| r.1 != Differs && r.2 == Some(Differs);
+    let shared = |r: &Reading| r.1 != Differs && r.2 == Some(Differs);
     let n_shared = reading.iter().filter(|r| shared(r)).count();
     let n_gap = reading.iter().filter(|r| r.2 == Some(Differs)).count();
     let summary = format!(
-        "<p class=\"reading\"><strong>Reading (computed from the table by this rule:</strong> a gap between theory and MD that DSMC \
-         shares — MD against DSMC agrees or is close while theory against DSMC differs — lies in the theory's approximations; a gap \
-         that DSMC does not share is a finite-density or spatial effect<strong>).</strong> MD against DSMC: no resolved difference for \
-         {}; resolved but within the tolerance for {}; larger for {}. The O(ε²) theory differs from DSMC for {}. Of these {n_gap} gaps, \
+        "<p class=\"reading\"><strong>Reading (computed from the table by this rule:</strong> a gap between theory and MD that \
+        DSMC \
+         shares — MD against DSMC agrees or is close while theory against DSMC differs — lies in the theory's approximations; a \
+         gap \
+         that DSMC does not share is a finite-density or spatial effect<strong>).</strong> MD against DSMC: no resolved \
+         difference for \
+         {}; resolved but within the tolerance for {}; larger for {}. The O(ε²) theory differs from DSMC for {}. Of these \
+         {n_gap} gaps, \
          {n_shared} are shared by DSMC and are therefore the theory's own approximations, not finite-density effects: {}.</p>",
         list(&|r| r.1 == Agrees),
         list(&|r| r.1 == Close),
@@ -498,14 +512,21 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
     let summary = if measured_reading.iter().any(|r| r.2.is_some()) {
         let not_differs = |v: Option<compare::Verdict>| matches!(v, Some(Agrees | Close));
         format!(
-            "{summary}<p class=\"reading\"><strong>The one-particle inputs or the closure (same table, by this rule:</strong> the \
-             <code>measured</code> route is the exact route's correlation system fed with the one-particle inputs of the DSMC itself \
-             (T_ij, the moments, and the steady state the modes are linearised about) instead of the Jenkins–Richman distribution and \
-             the Grad steady state built on it. Where the exact route differs from DSMC, the measured route does not, and the two \
-             routes differ from each other, the gap is the theory's one-particle inputs'; where the measured route differs from DSMC \
-             as well, the closure aprox2 or the mode structure leave a resolved gap; \"does not differ\" means no difference resolved \
+            "{summary}<p class=\"reading\"><strong>The one-particle inputs or the closure (same table, by this rule:</strong> \
+            the \
+             <code>measured</code> route is the exact route's correlation system fed with the one-particle inputs of the DSMC \
+             itself \
+             (T_ij, the moments, and the steady state the modes are linearised about) instead of the Jenkins–Richman \
+             distribution and \
+             the Grad steady state built on it. Where the exact route differs from DSMC, the measured route does not, and the \
+             two \
+             routes differ from each other, the gap is the theory's one-particle inputs'; where the measured route differs from \
+             DSMC \
+             as well, the closure aprox2 or the mode structure leave a resolved gap; \"does not differ\" means no difference \
+             resolved \
              at the measured route's own error bars, which are comparable to DSMC's<strong>).</strong> \
-             The exact route differs from DSMC for {}. The gap is the one-particle inputs' for {}; the closure or the modes leave a \
+             The exact route differs from DSMC for {}. The gap is the one-particle inputs' for {}; the closure or the modes \
+             leave a \
              resolved gap for {}; the measured route resolves neither reading for {}.</p>",
             mlist(&|r| r.1 == Some(Differs)),
             mlist(&|r| r.1 == Some(Differs) && not_differs(r.2) && r.3 == Some(Differs)),
@@ -516,19 +537,25 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
         summary
     };
     Ok(block(&format!(
-        "<table class=\"data diagnosis\" id=\"diagnosis\"><caption>The Boltzmann-level diagnosis. DSMC solves the Boltzmann equation \
+        "<table class=\"data diagnosis\" id=\"diagnosis\"><caption>The Boltzmann-level diagnosis. DSMC solves the Boltzmann \
+        equation \
          (no finite density, no spatial modes); MD − DSMC is what the Boltzmann description leaves out, theory − DSMC is \
          what the theory's approximations leave out. Each cell: the verdict over every α both series have (tolerance {}), \
-         the largest relative deviation from DSMC, and the p-value (MD − DSMC and measured − DSMC: z with both error bars; the last \
+         the largest relative deviation from DSMC, and the p-value (MD − DSMC and measured − DSMC: z with both error bars; the \
+         last \
          column: the measured route against the exact route, with the measured route's error bars).</caption>\
-         <thead><tr><th class=\"l\">quantity</th><th class=\"l\">MD against DSMC</th><th class=\"l\">theory (paper, O(ε²)) against DSMC</th>\
-         <th class=\"l\">theory (exact route) against DSMC</th><th class=\"l\">theory fed by DSMC's χ (measured) against DSMC</th>\
+         <thead><tr><th class=\"l\">quantity</th><th class=\"l\">MD against DSMC</th><th class=\"l\">theory (paper, O(ε²)) \
+         against DSMC</th>\
+         <th class=\"l\">theory (exact route) against DSMC</th><th class=\"l\">theory fed by DSMC's χ (measured) against \
+         DSMC</th>\
          <th class=\"l\">measured against the exact route</th></tr></thead><tbody>{rows}</tbody></table>{summary}\
          <details><summary>At every α: MD, DSMC and the theory, with MD − DSMC and theory − DSMC</summary>\
-         <table class=\"data diagnosis-detail\"><caption>Per α and quantity. MD − DSMC: relative difference and z with both error \
+         <table class=\"data diagnosis-detail\"><caption>Per α and quantity. MD − DSMC: relative difference and z with both \
+         error \
          bars; theory: the value and z = (DSMC − theory)/stderr(DSMC); measured: the value and z = (measured − DSMC) with both \
          error bars.</caption><thead><tr><th class=\"l\">quantity</th><th class=\"l\">α</th>\
-         <th>MD</th><th>DSMC</th><th>MD/DSMC − 1</th><th>z (MD − DSMC)</th><th>paper</th><th>z (DSMC)</th><th>exact</th><th>z (DSMC)</th>\
+         <th>MD</th><th>DSMC</th><th>MD/DSMC − 1</th><th>z (MD − DSMC)</th><th>paper</th><th>z (DSMC)</th><th>exact</th><th>z \
+         (DSMC)</th>\
          <th>measured</th><th>z (measured − DSMC)</th></tr></thead>\
          <tbody>{detail}</tbody></table></details>",
         pct(tol)

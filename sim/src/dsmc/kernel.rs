@@ -89,15 +89,6 @@ pub fn unit_f64(bits: u64) -> f64 {
     (bits >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
-/// Enskog contact value of the pair correlation for hard disks (Henderson):
-/// chi(phi) = (1 - 7 phi / 16) / (1 - phi)^2. Used as `collision_rate_factor`
-/// it gives the DSMC the collision frequency of a dense gas at packing
-/// fraction phi (about 2.5% more collisions at n = 0.02).
-pub fn enskog_chi_2d(packing_fraction: f64) -> f64 {
-    let phi = packing_fraction;
-    (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -230,14 +221,5 @@ mod tests {
             let sd = (c as f64 * p * (1.0 - p)).sqrt();
             assert!((a as f64 - c as f64 * p).abs() < 5.0 * sd, "accepted {a} of {c}");
         }
-    }
-
-    #[test]
-    fn enskog_factor_at_the_paper_density() {
-        let phi = 0.02 * std::f64::consts::PI / 4.0;
-        let chi = enskog_chi_2d(phi);
-        // Series chi = 1 + 25/16 phi + O(phi^2); the house note quotes ~2.5%.
-        assert!((chi - 1.0 - 25.0 / 16.0 * phi).abs() < 3.0 * phi * phi);
-        assert!((chi - 1.025).abs() < 0.001);
     }
 }

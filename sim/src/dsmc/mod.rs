@@ -52,8 +52,6 @@ use rand::rngs::Xoshiro256PlusPlus;
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, Exp1, StandardNormal};
 
-pub use kernel::enskog_chi_2d;
-
 /// Drift (a tau) per rebase interval: the speed bounds hold until its end, so
 /// a longer interval loosens them and a shorter one rebases more often.
 const REBASE_SHEAR: f64 = 0.3;
@@ -124,8 +122,7 @@ struct Streams {
 
 /// The N velocities and the speed bounds of the majorant.
 struct Gas {
-    /// [W_x, V_y] per particle (array of pairs: one cache line per particle;
-    /// measured faster than two arrays when the core is shared).
+    /// [W_x, V_y] per particle (pairs: one particle's velocity in one load).
     w: Vec<[f64; 2]>,
     /// |V_i(tau)| <= unit * bound[i] until the end of the rebase interval.
     bound: Vec<u32>,
@@ -533,7 +530,6 @@ impl Gas {
     }
 
     /// Moment totals at the current time (the state is left as it is).
-
     fn sample(&self, collisions: u64, transient_end: u64, window_t0: f64) -> Sample {
         let at = self.shear * self.tau;
         let mut m = MomentSums::default();

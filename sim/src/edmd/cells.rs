@@ -15,17 +15,8 @@ pub const MIN_CELL_XI: f64 = 1.118_033_988_749_895;
 /// A disk's place in its cell's list, with the cell's column and row and
 /// the disk's own data (`item`, its state in the event loop), in one cache
 /// line: a scan that walks a list reads each disk's link and state from the
-/// same line. Before, the links were 16-byte records apart from the states,
-/// so every disk met cost two lines; merging them (with the engine's other
-/// per-disk arrays merged into one line, `engine::Sched`) cut the misses of
-/// a 2 MiB cache (this core's second level) per collision at N = 1e5 from
-/// 115 to 82 reads and from 23 to 22 writes, and the instructions from 8867
-/// to 8410 (cachegrind, prefetches off, the difference of two run lengths),
-/// for 1.07x and 1.11x at 1e5 (`scripts/bench-ab`, 24 and 30 rounds, a copy
-/// of the old binary at 0.96x and 0.99x), the same trajectories bit for bit.
-/// (8-byte links with the columns and rows in an array apart saved 1.9 MiB
-/// at N = 1e5 and measured 0.998x there.) Whether a neighbour in a list is a
-/// disk or a sentinel is read through [`CellGrid::links`] without a branch.
+/// same line. Whether a neighbour in a list is a disk or a sentinel is read
+/// through [`CellGrid::links`] without a branch.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 struct Slot<P> {
@@ -49,22 +40,7 @@ struct Sentinel {
 /// that inserting and removing never test for an end of list (such tests
 /// are mispredicted half the time in a dilute gas, where a cell holds 0 or
 /// 1 disk). The lists own each disk's `item` (`P`), which sits in the same
-/// cache line as its links. (Cells as small arrays,
-/// a 16-byte record with the count and the first 3 disks and a spill list
-/// for more, gave the same trajectories but 0.97x at N = 1e5 and 0.93x at
-/// 2000: a scan reads the sentinel, then the links and records of its disks
-/// in parallel, so the arrays save no step of the chain, only a load beside
-/// it, and cost instructions. Cells that hold exact copies of their disks'
-/// states, two per 128-byte cell with a spill list and a 2-byte occupancy
-/// word per cell, so that a scan reads only cells, whose addresses follow
-/// from the cell coordinates: the same trajectories bit for bit, but 1.01x
-/// at N = 1e5, 0.95-1.0x at 2000 and 0.89x at 500 (`scripts/bench-ab`, 20
-/// rounds; 1.05x at 1e5 with 7-sigma cells, 12 rounds). The chain it
-/// removes, sentinel then disk, mostly starts in the last-level cache:
-/// cachegrind with a 4 MiB last level (this host's, `edmd-bench --latency`)
-/// counts 0.5 misses per event in the lists against 2.5 in the disks'
-/// records, while the copies' cells (26 MiB at 1e5) miss, and every state
-/// change is written twice. Branch `cell-copies`.)
+/// cache line as its links.
 #[derive(Debug, Clone)]
 pub struct CellGrid<P> {
     pub nx: usize,
@@ -161,16 +137,16 @@ impl<P: Copy> CellGrid<P> {
         (k.cx as usize, k.cy as usize)
     }
 
-    /// Prefetches disk i's line: its links and item (see [`crate::prefetch`]).
+    /// Prefetches disk i's line: its links and item (see [`crate::memory_hint`]).
     #[inline(always)]
-    pub fn prefetch(&self, i: usize) {
-        crate::prefetch::prefetch(&self.slot, i);
+    pub fn prefetch_item(&self, i: usize) {
+        crate::memory_hint::prefetch_line(&self.slot, i);
     }
 
     /// Prefetches cell c's sentinel (its list's first link).
     #[inline(always)]
     pub fn prefetch_cell(&self, c: usize) {
-        crate::prefetch::prefetch(&self.sentinel, c);
+        crate::memory_hint::prefetch_line(&self.sentinel, c);
     }
 
     /// Bytes of the disks' lines and the sentinels.
@@ -193,8 +169,7 @@ impl<P: Copy> CellGrid<P> {
     /// passed (k < n + cells): every `next` and `prev` ever stored is one,
     /// since `clear` stores sentinels, `insert_at` stores only i and n + c
     /// after indexing `slot[i]` and `sentinel[c]` (checked), and `remove`
-    /// copies stored values. (Clamping k into range instead costs 1.7% of
-    /// the instructions per collision.)
+    /// copies stored values.
     #[inline(always)]
     fn links(&mut self, k: u32) -> *mut u32 {
         let n = self.slot.len();

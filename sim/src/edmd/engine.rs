@@ -1,229 +1,36 @@
-//! The event loop: one scheduled event per particle (the earlier of its next
+//! The event loop: one scheduled event per disk (the earlier of its next
 //! collision and its next cell crossing), stale pair events detected through
-//! per-particle collision counters, and periodic rebuilds that remap the
-//! strain and rebase the clock.
+//! per-disk collision counters, and periodic rebuilds that remap the strain
+//! (Lees-Edwards, the paper's Section VI) and rebase the clock.
 //!
-//! Cost per collision (N = 2000, n = 0.02): about 9 cell crossings, each
-//! testing the ~1.5 disks of the three newly adjacent cells and recomputing
-//! one exit time; two full 3x3 predictions (~9 pair tests); queue updates;
-//! and one full re-prediction of every disk per unit strain (each pair tested
-//! once, see `predict_all`). No allocation happens in the event loop.
+//! Per collision (N = 2000, n = 0.02) the loop processes about 9 cell
+//! crossings, each testing the disks of the three newly adjacent cells and
+//! recomputing one exit time, and two full 3x3 predictions; once per unit
+//! strain it re-predicts every disk (`predict_all`). Nothing is allocated in
+//! the event loop.
 //!
-//! The loop is bound by memory latency (about 8 first-level cache misses
-//! per event: cachegrind with a 48 KiB first level counts 80 reads per
-//! collision at N = 2000, 112 before a disk's state and links shared a line)
-//! and by mispredicted branches, not by arithmetic, which shapes
-//! the code: the pair, exit and crossing kernels select instead of branching
-//! on coin-toss conditions (cachegrind: 125 -> 78 mispredicts per
-//! collision), lists have sentinels, a disk's state shares one cache line
-//! with its cell links and its pending events one with the rest of what its
-//! own events need ([`Sched`]), disks are renumbered in cell order at each rebuild, and
-//! the records of the disks whose events come next are prefetched from the
-//! queue's hints ([`super::queue::EventQueue::min_hinting`]), and in large
-//! systems the cells and queue slots that an event will touch are
-//! prefetched at its start ([`prefetch`]).
-//! The loop itself is compiled twice, portable and for AVX-512 (more
-//! registers, fewer spills), and the AVX-512 build runs where the CPU has it
-//! ([`crate::wide`]; same results bit for bit). Its hot callees are
-//! `#[inline(always)]` so that they are compiled into that build.
+//! The loop is bound by memory latency and mispredicted branches, not by
+//! arithmetic, which shapes the code: the pair, exit and crossing kernels
+//! select instead of branching on coin-toss conditions, lists have
+//! sentinels, a disk's state shares one cache line with its cell links and
+//! its pending events one with the rest of what its events need ([`Sched`]),
+//! disks are renumbered in cell order at each rebuild, and the records that
+//! coming events need are prefetched ([`PrefetchPolicy`]). The loop is
+//! compiled twice, portable and for AVX-512, and the AVX-512 build runs
+//! where the CPU has it ([`crate::wide`]; the same results bit for bit); its
+//! hot callees are `#[inline(always)]` so that they are compiled into it.
 
 use super::cells::CellGrid;
 use super::collision::{collision_impulse, contact_time, select};
 use super::geometry::{Particle, ShearFrame, exit_time, exit_time_linear, wrap};
 use super::init;
-use super::queue::{CalendarQueue, EventQueue};
+use super::prefetch::{Hints, Pipeline, PrefetchPolicy};
+use super::queue::CalendarQueue;
+use super::tuning::{Config, RAPID_COUNT, RAPID_DT};
 use crate::wide::wide_dispatch;
 use crate::{Homogeneity, MomentSums, SimError, SystemParams};
 use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
-
-/// Tunable numerics (no effect on the physics beyond round-off).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Config {
-    /// Target cell width in sigma (the grid uses the nearest width >= this
-    /// that divides L; at least sqrt(5)/2 along xi). At N = 1e5, widths 6, 7
-    /// and 8 ran 0.985x, 0.988x and 0.89x of width 5 (`scripts/bench-ab`, 15
-    /// rounds): fewer crossings (9.9, 8.4, 7.4, 6.5 events per collision)
-    /// but more disks per scan. With the prefetch pipeline as of 2026-12-15
-    /// (`edmd-bench --n 100000 --warmup 2 --collisions-per-particle 6
-    /// --cell-width W`, 12 and 20 rounds): 4, 4.5, 5.5, 6, 6.5, 7 and 8 ran
-    /// 0.96, 1.00, 1.01, 1.06 and 1.03, 1.03, 1.00 and 0.945x of 5; then
-    /// 30 rounds with a copy of the binary as control: 6 and 6.5 ran 0.994x
-    /// and 0.998x, the copy 0.992x, so no width beats 5 there either (and
-    /// another width would change a trajectory's bits).
-    pub cell_width: f64,
-    /// Rebase the clock after this many collisions per particle when no
-    /// strain remap happens first. (Rebuilding more often than the remaps
-    /// only costs: at N = 1e5, every 2, 1 and 0.5 collisions per particle
-    /// measured 0.96x, 0.92x and 0.89x; a rebuild costs about 240 ns per disk
-    /// at any N, most of it the full re-prediction.)
-    pub rebase_collisions_per_particle: f64,
-    /// Run the event loop's AVX-512 build when the CPU has it ([`crate::wide`]:
-    /// the same trajectory bit for bit); false forces the portable build.
-    pub wide: bool,
-}
-
-impl Default for Config {
-    fn default() -> Self {
-        Config { cell_width: 5.0, rebase_collisions_per_particle: 20.0, wide: true }
-    }
-}
-
-impl Config {
-    /// The numerics must be finite and positive (a cell narrower than the grid allows is widened).
-    pub fn validate(&self) -> Result<(), SimError> {
-        let bad =
-            |name, value: f64| SimError::InvalidParameter { name, value: value.to_string(), allowed: "a finite number > 0" };
-        if !(self.cell_width.is_finite() && self.cell_width > 0.0) {
-            return Err(bad("cell_width", self.cell_width));
-        }
-        if !(self.rebase_collisions_per_particle.is_finite() && self.rebase_collisions_per_particle > 0.0) {
-            return Err(bad("rebase_collisions_per_particle", self.rebase_collisions_per_particle));
-        }
-        Ok(())
-    }
-}
-
-/// Consecutive collisions of one disk, each within `RAPID_DT` (units
-/// sigma sqrt(m/T(0))) of the previous one, that are taken as inelastic
-/// collapse. In a collapse the intervals shrink geometrically and round-off
-/// ends the sequence after a few tens of collisions (the cluster then moves
-/// as one), so the count must be modest. A healthy gas at packing 0.5 and
-/// T = T(0) has a mean interval ~ 5e-2: 20 intervals below 1e-6 in a row have
-/// probability ~ (2e-5)^20.
-pub const RAPID_COUNT: u32 = 20;
-pub const RAPID_DT: f64 = 1e-6;
-
-/// From this N on, the event loop issues all its prefetches ([`prefetch`]),
-/// not only the queue's hints: the working set (about 200 bytes per disk)
-/// has then left the second-level cache. Below it they cost instructions and
-/// save nothing (all of `prefetch::ALL` but the hints: 0.96x at N = 5000,
-/// 1.00 at 1e4, 1.05 at 2e4; `edmd-bench --prefetch-ab 1,31`).
-pub const PREFETCH_DEEP_MIN_N: usize = 10_000;
-
-/// From this N on, the event loop also runs [`prefetch::PIPELINE`]. It
-/// hides the largest stall left at large N, the neighbours' records that a
-/// scan finds through the cells: a replay that prefetched, two events
-/// ahead, every line an event reads (known from a first run) ran 1.5-1.8x
-/// faster at 1e5, the cell lists and neighbours alone 1.36-1.45x, the event
-/// disk's records alone and the queue's nodes alone nothing
-/// (branch `oracle`). The pipeline costs about 60 ns per event, so it pays
-/// only where nearly every such load goes to memory: against all the other
-/// prefetches, 1.13x and 1.15x at N = 1e5 and 1.25x at 2e5, but 0.96x at
-/// 5e4, 0.87x at 2e4 and 0.80x at 1e4 (`edmd-bench --prefetch-ab 31,63`,
-/// 200-300 chunks; on 2026-12-15, when the host left this process little
-/// of its last-level cache: loads in a 4 MiB array took 160-190 ns). When
-/// it left the usual share (4 MiB: 35-45 ns) the pipeline gained 1.01-1.05x
-/// at 1e5, 1.23x at 5e5, and the replay 1.16x (cell lists and neighbours
-/// alone 1.05x) at 1e5: what is left there is mostly the replay's own
-/// cost, about 600 ns per collision. Its stages for collisions (the 3x3 blocks)
-/// add 1.04x of that at 1e5; also prefetching, at its middle stage, the
-/// disk's neighbours in its cell list or in the queue's list measured 1.00x
-/// and 1.01x, and were dropped. What it costs and what it buys, apart
-/// (2026-12-15, 1e5, 120 chunks of 0.1, three runs each): the same pipeline
-/// with every staged address replaced by cell 0 and disk 0 (the same
-/// instructions, no useful prefetch) ran 0.845x, 0.869x and 0.863x against
-/// all the other prefetches; the real one 1.025x, 1.006x and 1.016x. So its
-/// prefetches are worth about 1.18x and its own work, about 2400
-/// instructions and 50 branch mispredictions per collision (cachegrind at
-/// N = 2000), takes most of that back. Two branch-free versions (stages of
-/// fixed length, selects instead of the walks' and the stages' branches;
-/// 9 cells per disk, or 4 with the 3x3 block of a collision apart) removed
-/// nearly all those mispredictions but ran 16-24% more instructions, and
-/// gained 0.95-0.97x and 1.00x over the other prefetches at 1e5 where this
-/// one gained 1.06x in the same runs: with branches the CPU runs ahead on
-/// the predicted path and issues the next prefetches before the loads that
-/// decide them arrive. Until 2026-12-15 (later in the day) its read of the
-/// queue's walks (`hinted_ahead`) was one 16-byte load of two 8-byte
-/// fields just stored apart, a store the core cannot forward: the load
-/// waited until those stores reached the cache, behind every older store,
-/// some to lines still in memory, and `perf` put 9-12% of the samples at
-/// 1e5 there. Read as two 8-byte loads (and with the queue slots of the
-/// crossings it stages prefetched too), the pipeline gains 1.10x over all
-/// the other prefetches at 1e5 and 1.19x over the hints and queue slot
-/// alone (`--prefetch-ab 31,49` and `17,49`, 300 chunks of 0.1).
-/// The queue now feeds it from one walk that runs on from day to day,
-/// where two walks, one per parity of day, idled at the end of their days
-/// (`WALK_DAYS` in [`super::queue`]): the mispredictions it adds fell from
-/// 50 to 11.6 per collision (valgrind at N = 2000, the pipeline forced on,
-/// `--prefetch-ab 49,49` against `17,17`; it adds 2528 instructions), and
-/// against all the other prefetches it gains 1.200x at 1e5,
-/// 1.095x at 5e4, 1.085x at 4e4, 1.018x and 1.021x at 3e4 and 0.958x at
-/// 2e4 (`--prefetch-ab 31,49`, 300 chunks of 0.1): it now runs from 3e4 on.
-pub const PIPELINE_MIN_N: usize = 30_000;
-
-/// The event loop's software prefetches, as bits (see
-/// [`System::set_prefetch`]); each only hides memory latency. The pipeline
-/// ([`PIPELINE`](prefetch::PIPELINE), from [`PIPELINE_MIN_N`]) is measured
-/// there; the others at N = 1e5 with `edmd-bench --n 100000 --warmup 2 --prefetch-ab A,B --rounds 500
-/// --chunk 0.1` (one system run in turn with both choices; median of 500
-/// paired chunks, about +-0.005; the same choice twice gave 0.996):
-/// the hints 1.09x over none; all 1.10x over the hints alone (the queue slot
-/// 1.06x of that, and each of the other three 1.02-1.03x over all but it,
-/// together 1.06x). Dropped: prefetching also, after each event, the cells
-/// or the partner that the queue's runner-up (the second due entry of the
-/// current bucket) will need (1.01x), or the first disk of each of those
-/// cells, read from the cells' sentinels (1.04x at 1e5 and 1.03 at 1e6, but
-/// 1.00 at 5e4, 0.99 at 2e4 and 0.95 at 2000, and tracking the runner-up
-/// costs every pop); and the cells into the second-level cache only, hint
-/// T1 (0.98x). Also dropped (2026-12-15, `--prefetch-ab` at 1e5, 300
-/// chunks of 0.1, quartiles about +-0.05 on a noisy host): the sentinel of
-/// the cell a crossing enters (0.99x; `insert_at`'s load of it is the
-/// largest single stall at 1e5 in `perf`, about 9%, but it is needed a few
-/// instructions after its address is known); updating the lists after the
-/// crossing's scan instead of before, to give that prefetch time (0.95x:
-/// the list loads then no longer overlap the scan's); and, with the cells
-/// holding copies of their disks (see `cells`), the cells of the queue's
-/// guess of the next event, right in 77% of pops (0.95x, 0.97x without
-/// reading the cells' occupancy first): the guess's own records, which it
-/// must read to know the cells, are often still on their way.
-pub mod prefetch {
-    /// The queue's hints: the records of the disks due next
-    /// ([`super::super::queue::EventQueue::min_hinting`]).
-    pub const HINTS: u8 = 1;
-    /// The queue also hints the second entry of the next bucket.
-    pub const HINTS_AHEAD: u8 = 2;
-    /// A crossing prefetches the cells it will scan before it updates lists.
-    pub const CROSSING_CELLS: u8 = 4;
-    /// A collision prefetches both disks' 3x3 blocks of cells first.
-    pub const COLLISION_STENCILS: u8 = 8;
-    /// A crossing prefetches the queue slot it will be rescheduled into, and
-    /// a collision the slots of both disks' next crossings (before its scans).
-    pub const QUEUE_SLOT: u8 = 16;
-    /// A pipeline over disks whose events come several events later
-    /// ([`super::super::queue::EventQueue::hinted_ahead`]): the queue hints
-    /// their records; one pop later the sentinels of the cells their events
-    /// will scan are prefetched; one pop later still, the first disk of
-    /// each of those cells ([`super::System::pipeline_step`]). For a
-    /// crossing it also prefetches the queue slot of the disk's next event.
-    pub const PIPELINE: u8 = 32;
-    pub const ALL: u8 = 63;
-    /// What the pipeline does earlier: the walk names the disks due next
-    /// ([`HINTS_AHEAD`]) and it stages the cells of crossings and collisions
-    /// ([`CROSSING_CELLS`], [`COLLISION_STENCILS`]). With the pipeline on,
-    /// also issuing these measured 0.98x at N = 1e5 (`--prefetch-ab 63,49`:
-    /// 1.017, 1.017, 1.020; 2e5: 1.006, 1.009), the lookahead alone 0.985x.
-    /// With the walk on, the queue does not hint the next bucket's first
-    /// entry either (so the lookahead does nothing), and a crossing's staged
-    /// cells leave out the entered one, whose sentinel is still prefetched:
-    /// together 1.010x at 1e5 (`--prefetch-ab 31,49`: 1.069-1.095 against
-    /// 1.055-1.074 in seven pairs of runs, each pair won by this choice).
-    pub const SUPERSEDED_BY_PIPELINE: u8 = HINTS_AHEAD | CROSSING_CELLS | COLLISION_STENCILS;
-
-    /// The choice for N disks: the hints only below
-    /// [`super::PREFETCH_DEEP_MIN_N`], all but the pipeline below
-    /// [`super::PIPELINE_MIN_N`], from there the pipeline with the hints
-    /// and the queue slot ([`SUPERSEDED_BY_PIPELINE`]).
-    pub fn default_for(n: usize) -> u8 {
-        if n >= super::PIPELINE_MIN_N {
-            ALL & !SUPERSEDED_BY_PIPELINE
-        } else if n >= super::PREFETCH_DEEP_MIN_N {
-            ALL & !PIPELINE
-        } else {
-            HINTS
-        }
-    }
-}
 
 /// What particle i has scheduled. The exit times through the walls of its
 /// cell are kept per axis: a crossing along one axis leaves the exit along
@@ -247,9 +54,7 @@ impl Pending {
 }
 
 /// Inelastic-collapse watch of one disk: time of its last collision, start
-/// of the current run of rapid collisions and their number. (A 16-byte
-/// version, the run's span in single precision, measured no faster at
-/// N = 1e5: 1.008x against 1.027x for a copy of the same binary.)
+/// of the current run of rapid collisions and their number.
 #[derive(Debug, Clone, Copy)]
 struct Burst {
     last: f64,
@@ -261,8 +66,6 @@ struct Burst {
 /// collapse watch, in one cache line: what an event of the disk reads and
 /// writes besides its state, which shares a line with its cell links
 /// ([`CellGrid`]), so that a scan meeting a disk reads one line, not two.
-/// (Before, the state shared a line with the pending times and the partner,
-/// links, exit sides and watch were four arrays apart.)
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 struct Sched {
@@ -288,6 +91,13 @@ const SCHED_NONE: Sched = Sched {
 
 const PARTICLE_NONE: Particle = Particle { xi: 0.0, eta: 0.0, vx: 0.0, vy: 0.0, t: 0.0 };
 
+/// A cell crossing's destination ([`System::landing`]).
+struct Landing {
+    cell: (usize, usize),
+    shift: f64,
+    beyond: [usize; 3],
+}
+
 /// What one call of [`System::step`] did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Event {
@@ -302,7 +112,7 @@ pub enum Event {
 }
 
 /// The state of one EDMD trajectory.
-pub struct System<Q: EventQueue = CalendarQueue> {
+pub struct System {
     frame: ShearFrame,
     alpha: f64,
     /// Each disk's scheduled events, one cache line per disk (its state
@@ -315,7 +125,7 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     id: Vec<u32>,
     slot: Vec<u32>,
     grid: CellGrid<Particle>,
-    queue: Q,
+    queue: CalendarQueue,
     config: Config,
     /// `config.wide` and the CPU has the wide features.
     wide: bool,
@@ -328,13 +138,10 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     stale: u64,
     max_overlap: f64,
     virial: [f64; 3],
-    /// Which software prefetches the loop issues ([`prefetch`] bits).
-    prefetch: u8,
-    /// [`prefetch::PIPELINE`]: the disk hinted ahead at the last pop, and
-    /// the cells whose sentinels were prefetched at the last pop (`staged_len`).
-    ahead: usize,
-    staged: [u32; 9],
-    staged_len: usize,
+    /// Which software prefetches the loop issues, and its pipeline's state.
+    policy: PrefetchPolicy,
+    hints: Hints,
+    pipeline: Pipeline,
     collisions_at_rebuild: u64,
     events_at_rebuild: u64,
     events_since_collision: u64,
@@ -355,14 +162,13 @@ pub struct System<Q: EventQueue = CalendarQueue> {
     scratch_sched: Vec<Sched>,
 }
 
-impl System<CalendarQueue> {
+impl System {
     /// Random initial state from the parameters and the seed only.
     pub fn new(params: &SystemParams, seed: u64) -> Result<Self, SimError> {
         Self::with_config(params, seed, Config::default())
     }
-}
 
-impl<Q: EventQueue> System<Q> {
+    /// [`System::new`] with other numerics.
     pub fn with_config(params: &SystemParams, seed: u64, config: Config) -> Result<Self, SimError> {
         params.validate()?;
         config.validate()?;
@@ -404,7 +210,7 @@ impl<Q: EventQueue> System<Q> {
             id: (0..n as u32).collect(),
             slot: (0..n as u32).collect(),
             grid,
-            queue: Q::with_capacity(n),
+            queue: CalendarQueue::with_capacity(n),
             config,
             wide: config.wide && crate::wide::available(),
             now: 0.0,
@@ -415,10 +221,9 @@ impl<Q: EventQueue> System<Q> {
             stale: 0,
             max_overlap: 0.0,
             virial: [0.0; 3],
-            prefetch: 0, // set below, with the queue's part
-            ahead: usize::MAX,
-            staged: [0; 9],
-            staged_len: 0,
+            policy: PrefetchPolicy::Off, // set below, with the queue's part
+            hints: PrefetchPolicy::Off.hints(),
+            pipeline: Pipeline::EMPTY,
             collisions_at_rebuild: 0,
             events_at_rebuild: 0,
             events_since_collision: 0,
@@ -441,7 +246,7 @@ impl<Q: EventQueue> System<Q> {
         s.phase_y = phases(s.grid.ny);
         // offsets within a cell, slightly beyond it by round-off at most
         s.phase_terms = taylor_terms(1.01 * 2.0 * std::f64::consts::PI / s.grid.nx.min(s.grid.ny) as f64);
-        s.set_prefetch(prefetch::default_for(n));
+        s.set_prefetch_policy(PrefetchPolicy::for_n(n));
         s.rebuild(false);
         Ok(s)
     }
@@ -479,25 +284,20 @@ impl<Q: EventQueue> System<Q> {
     pub fn wide(&self) -> bool {
         self.wide
     }
-    /// The software prefetches in use ([`prefetch`] bits).
-    pub fn prefetch(&self) -> u8 {
-        self.prefetch
+    /// The software prefetches in use.
+    pub fn prefetch_policy(&self) -> PrefetchPolicy {
+        self.policy
     }
 
-    /// Chooses the software prefetches ([`prefetch`] bits; others ignored).
+    /// Chooses the software prefetches (by default [`PrefetchPolicy::for_n`]).
     /// They are hints only: the trajectory is the same bit for bit with any
-    /// choice (for `edmd-bench --prefetch-ab`, which times them in turn).
-    pub fn set_prefetch(&mut self, bits: u8) {
-        self.prefetch = bits & prefetch::ALL;
-        self.queue.set_lookahead(self.prefetch & prefetch::HINTS_AHEAD != 0);
-        self.queue.set_walk_ahead(self.prefetch & prefetch::PIPELINE != 0);
-        self.clear_pipeline();
-    }
-
-    /// Forgets what [`prefetch::PIPELINE`] has staged (after a change of
-    /// the prefetch choice or of the disks' numbering).
-    fn clear_pipeline(&mut self) {
-        (self.ahead, self.staged_len) = (usize::MAX, 0);
+    /// policy, switched at any time.
+    pub fn set_prefetch_policy(&mut self, policy: PrefetchPolicy) {
+        self.policy = policy;
+        self.hints = policy.hints();
+        self.queue.set_lookahead(self.hints.queue_lookahead);
+        self.queue.set_walk_ahead(self.hints.pipeline);
+        self.pipeline.clear();
     }
 
     pub fn cells(&self) -> (usize, usize) {
@@ -561,10 +361,9 @@ impl<Q: EventQueue> System<Q> {
     /// The phase k xi of a disk in column c is k (c w + d) with d its offset
     /// in the cell: exp(i k xi) is the column's tabulated exp(i k c w) times
     /// exp(i k d), |k d| <= 2 pi / (cells per side), from a short Taylor
-    /// series (6 terms for the paper's 63 cells per side). This is cheaper
-    /// than a library sin_cos per disk (at one sample every 0.1 s of s that
-    /// was a fifth of the run) and is plain IEEE arithmetic, the same on
-    /// every machine.
+    /// series (6 terms for the paper's 63 cells per side): cheaper than a
+    /// library sin_cos per disk, and plain IEEE arithmetic, the same on every
+    /// machine.
     pub fn observables(&self) -> (MomentSums, Homogeneity) {
         let l = self.frame.l;
         let k = 2.0 * std::f64::consts::PI / l;
@@ -644,132 +443,95 @@ impl<Q: EventQueue> System<Q> {
         self.process(i, t)
     }
 
-    /// The earliest queued event (disk, time), with the data of the disks
+    /// The earliest queued event (disk, time), with the records of the disks
     /// due after it prefetched: they sit at random places in memory, and
     /// their first loads then overlap this event instead of stalling the next
-    /// ones (1.1x at N = 1e5; no effect when everything is in cache). Going
-    /// one step further, prefetching at each event the sentinels of the cells
-    /// that the disks hinted at the event before will scan on their next
-    /// crossing, measured 0.91x (four such disks) and 0.92x (one) at 1e5.
+    /// ones.
     #[inline(always)]
     fn next_event(&mut self) -> (usize, f64) {
-        if self.prefetch & prefetch::HINTS == 0 {
+        if !self.hints.queue {
             return self.queue.min();
         }
         let (sched, grid) = (&self.sched, &self.grid);
         let next = self.queue.min_hinting(|k| {
-            crate::prefetch::prefetch(sched, k);
-            grid.prefetch(k);
+            crate::memory_hint::prefetch_line(sched, k);
+            grid.prefetch_item(k);
         });
-        if self.prefetch & prefetch::PIPELINE != 0 {
+        if self.hints.pipeline {
             self.pipeline_step();
         }
         next
     }
 
-    /// One step of [`prefetch::PIPELINE`]: the first disks of the cells
-    /// staged at the last pop (their sentinels have arrived since), then the
-    /// sentinels of the cells of the disks hinted ahead at the last pop
-    /// (their records have arrived since). Its mispredicted branches
-    /// (valgrind's branch model at N = 2000, the pipeline forced on, per
-    /// collision): 3.8 in `stage_cells`'s choice of axis, 2.3 in the loop
-    /// over the staged cells, whose length varies, and 1.1 in its choice of
-    /// collision or crossing. With the two walks that fed it before (see
-    /// `PIPELINE_MIN_N`), staging in fixed shapes (3 cells per walk, 6 more
-    /// for a 3x3 block) removed 6.7 of the 9 then in that loop but added
-    /// 463 instructions, and measured no faster at 1e5 (`scripts/bench-ab`,
-    /// 30 rounds: 1.024x against 1.030x without it, quartiles +-0.1).
-    /// Keeping, at each event,
-    /// the exit that the disk's next crossing will compute, so that the
-    /// pipeline need not compute it and the crossing can reuse it (the same
-    /// bits), cost 1050 instructions per collision at N = 2000 and ran
-    /// 0.94x at 1e5 (`--prefetch-ab`, 200 chunks).
+    /// One step of the prefetch pipeline ([`PrefetchPolicy::Pipeline`]):
+    /// the first disks of the cells staged at the last pop (their sentinels
+    /// have arrived since), then the sentinels of the cells of the disk the
+    /// queue's walk named at the last pop (its records have arrived since).
     #[inline(always)]
     fn pipeline_step(&mut self) {
         let g = &self.grid;
         let n = g.len();
-        for &c in &self.staged[..self.staged_len] {
+        let pipe = &mut self.pipeline;
+        for &c in &pipe.staged[..pipe.staged_len] {
             let first = g.head(c as usize) as usize;
             // an empty cell's head is its sentinel: hint disk 0 instead, which
             // is cached, rather than an address beyond the arrays
             let first = select(first < n, first, 0);
-            g.prefetch(first);
+            g.prefetch_item(first);
         }
-        self.staged_len = 0;
-        let ahead = self.ahead;
-        self.ahead = self.queue.hinted_ahead();
+        pipe.staged_len = 0;
+        let ahead = pipe.ahead;
+        pipe.ahead = self.queue.hinted_ahead();
         if ahead < n {
             self.stage_cells(ahead);
         }
     }
 
     /// Prefetches the sentinels of the cells that disk k's pending event
-    /// will scan, and stages them for [`System::pipeline_step`]: the 3x3
-    /// block for a collision; for a crossing, the three cells beyond the
-    /// one it enters (whose sentinel is prefetched too). For a collision it
-    /// also prefetches the partner's two lines (state and [`Sched`]; before
-    /// they were merged, its records and both disks' collapse watches gained
-    /// 1.014-1.048x at N = 1e5, median 1.025x, in seven runs of
-    /// `--prefetch-ab 31,63` (200 chunks of 0.1) against the pipeline
-    /// without them). Dropped: the partner's queue
-    /// entry as well (no change), and one stage more for the partner's own
-    /// 3x3 block, from its list record (0.96x).
+    /// will scan, and stages them for [`System::pipeline_step`]: for a
+    /// collision the 3x3 block, and the partner's state and [`Sched`] lines,
+    /// which nothing else hints; for a crossing the three cells beyond the
+    /// one it enters (whose sentinel is prefetched too) and the queue slot it
+    /// will be rescheduled into, for the time known once it has crossed.
     #[inline(always)]
     fn stage_cells(&mut self, k: usize) {
         // one disk per pop: `staged` holds at most one 3x3 block
-        debug_assert_eq!(self.staged_len, 0);
+        debug_assert_eq!(self.pipeline.staged_len, 0);
         let b = self.sched[k];
-        let (cx, cy) = self.grid.coords_of(k);
         let eta_first = b.exit[1] < b.exit[0];
-        let at = self.staged_len;
-        if b.coll_t <= select(eta_first, b.exit[1], b.exit[0]) {
-            // the partner's lines, which nothing else hints (its queue
-            // entry is elsewhere)
+        let t_cross = select(eta_first, b.exit[1], b.exit[0]);
+        if b.coll_t <= t_cross {
             let j = b.partner[0] as usize;
-            self.grid.prefetch(j);
-            crate::prefetch::prefetch(&self.sched, j);
+            self.grid.prefetch_item(j);
+            crate::memory_hint::prefetch_line(&self.sched, j);
             let cells = self.stencil(k);
-            for (s, c) in self.staged[at..].iter_mut().zip(cells) {
+            for (s, c) in self.pipeline.staged.iter_mut().zip(cells) {
                 *s = c as u32;
                 self.grid.prefetch_cell(c);
             }
-            self.staged_len += 9;
+            self.pipeline.staged_len = 9;
             return;
         }
-        let g = &self.grid;
         let axis = eta_first as usize;
-        let up = b.exit_side[axis] > 0;
-        let (c, n) = if eta_first { (cy, g.ny) } else { (cx, g.nx) };
-        let moved = CellGrid::step(c, n, up);
-        let entered = if eta_first { (cx, moved) } else { (moved, cy) };
-        {
-            // the queue slot the crossing will reschedule k into, for the time
-            // known once it has crossed (as `cross` finds it, up to the scan):
-            // `cross` prefetches it too, but too late to hide a load from
-            // memory: the load that needs it had 10-12% of `perf`'s samples
-            // at N = 1e5, and 2% with this; 1.020x, measured as a prefetch
-            // bit of its own (`--prefetch-ab`, 500 chunks of 0.1; a control
-            // 1.001x)
-            let t_cross = select(eta_first, b.exit[1], b.exit[0]);
-            let q = self.frame.stream(g.item(k), t_cross);
-            let shift = wrap_shift(c, n, up, self.frame.l);
-            let t_exit = if eta_first {
-                self.exit_eta_at(&Particle { eta: q.eta + shift, ..q }, moved, t_cross).0
-            } else {
-                self.exit_xi_at(&Particle { xi: q.xi + shift, ..q }, moved, t_cross).0
-            };
-            let other = select(eta_first, b.exit[0], b.exit[1]);
-            self.queue.prefetch_for(t_exit.min(other).min(b.coll_t));
+        let landing = self.landing(k, axis, b.exit_side[axis] > 0);
+        let mut q = self.frame.stream(self.grid.item(k), t_cross);
+        if axis == 0 {
+            q.xi += landing.shift;
+        } else {
+            q.eta += landing.shift;
         }
-        let [b0, b1, b2] = g.beyond(axis, entered, CellGrid::step(moved, n, up));
+        let (t_exit, _) = self.exit_along(axis, &q, landing.cell, t_cross);
+        let other = select(eta_first, b.exit[0], b.exit[1]);
+        self.queue.prefetch_slot_for(t_exit.min(other).min(b.coll_t));
+        let g = &self.grid;
         // the entered cell's sentinel only: `insert_at` reads it but only
-        // writes the first disk's record (staging that disk too: 0.99x)
-        g.prefetch_cell(g.index(entered.0, entered.1));
-        for (s, c) in self.staged[at..].iter_mut().zip([b0, b1, b2]) {
+        // writes the first disk's record
+        g.prefetch_cell(g.index(landing.cell.0, landing.cell.1));
+        for (s, c) in self.pipeline.staged.iter_mut().zip(landing.beyond) {
             *s = c as u32;
             g.prefetch_cell(c);
         }
-        self.staged_len += 3;
+        self.pipeline.staged_len = 3;
     }
 
     /// Processes the queue's earliest event (i, t) from [`System::next_event`]
@@ -983,35 +745,20 @@ impl<Q: EventQueue> System<Q> {
         [self.exit_xi(i), self.exit_eta(i)]
     }
 
-    /// Full prediction for i (already streamed to `now`): earliest collision
-    /// over the 3x3 block and next cell crossing. Returns the event time.
+    /// Full predictions for both disks of a collision (already streamed to
+    /// `now`): the earliest collision of each over its 3x3 block (in one
+    /// walk when they share a cell) and its next crossing. Returns the event
+    /// times.
     #[inline(always)]
-    fn predict(&mut self, i: usize) -> f64 {
-        let scan = self.scan_stencil(i);
-        let exits = self.exits(i);
-        self.predict_with(i, scan, exits)
-    }
-
-    /// [`System::predict`] of both disks of a collision, with the exits
-    /// first: they need no memory, and the queue slots they name (most often
-    /// the new events' slots: a collision is rarely followed by another
-    /// before a crossing) are prefetched during the scans (1.015x at N =
-    /// 1e5, 1.005x at 2e4, `--prefetch-ab`, 500 chunks). Only with
-    /// [`prefetch::QUEUE_SLOT`]: holding the exits across the scans costs
-    /// about 50 instructions.
-    #[inline(always)]
-    fn predict_pair_exits_first(&mut self, i: usize, j: usize) -> (f64, f64) {
-        let (ei, ej) = (self.exits(i), self.exits(j));
-        for [(tx, _), (ty, _)] in [ei, ej] {
-            self.queue.prefetch_for(tx.min(ty));
-        }
+    fn predict_pair(&mut self, i: usize, j: usize) -> (f64, f64) {
         if self.grid.cell_of(i) == self.grid.cell_of(j) {
             let [si, sj] = self.scan_stencil_pair(i, j);
+            let (ei, ej) = (self.exits(i), self.exits(j));
             (self.predict_with(i, si, ei), self.predict_with(j, sj, ej))
         } else {
-            let si = self.scan_stencil(i);
+            let (si, ei) = (self.scan_stencil(i), self.exits(i));
             let ti = self.predict_with(i, si, ei);
-            let sj = self.scan_stencil(j);
+            let (sj, ej) = (self.scan_stencil(j), self.exits(j));
             (ti, self.predict_with(j, sj, ej))
         }
     }
@@ -1057,10 +804,13 @@ impl<Q: EventQueue> System<Q> {
         (t + ty, sy)
     }
 
+    /// The collision of i and j at `now` (eq. `collisionRule`): new
+    /// velocities, the collisional transfer (virial), the collapse watch, and
+    /// new predictions for both.
     #[inline(always)]
     fn collide(&mut self, i: usize, j: usize) -> Result<(), SimError> {
         let t = self.now;
-        if self.prefetch & prefetch::COLLISION_STENCILS != 0 {
+        if self.hints.collision_stencils {
             for k in [i, j] {
                 let cells = self.stencil(k);
                 // the first and last cell of each row: a row's three sentinels span 48 bytes
@@ -1103,15 +853,16 @@ impl<Q: EventQueue> System<Q> {
             }
             b.last = t;
         }
-        let (ti, tj) = if self.prefetch & prefetch::QUEUE_SLOT != 0 {
-            self.predict_pair_exits_first(i, j)
-        } else if self.grid.cell_of(i) == self.grid.cell_of(j) {
-            let [si, sj] = self.scan_stencil_pair(i, j);
-            let (ei, ej) = (self.exits(i), self.exits(j));
-            (self.predict_with(i, si, ei), self.predict_with(j, sj, ej))
-        } else {
-            (self.predict(i), self.predict(j))
-        };
+        if self.hints.queue_slot {
+            // the exits need no memory, and the queue slots they name are
+            // most often the new events' (a collision is rarely followed by
+            // another before a crossing): fetched during the scans
+            for k in [i, j] {
+                let [(tx, _), (ty, _)] = self.exits(k);
+                self.queue.prefetch_slot_for(tx.min(ty));
+            }
+        }
+        let (ti, tj) = self.predict_pair(i, j);
         self.queue.set(i, ti);
         self.queue.set(j, tj);
         Ok(())
@@ -1123,37 +874,27 @@ impl<Q: EventQueue> System<Q> {
     /// branches on the side: which wall a disk leaves by is a coin toss.
     #[inline(always)]
     fn cross<const AXIS: usize>(&mut self, i: usize, side: i8) {
-        let l = self.frame.l;
+        let landing = self.landing(i, AXIS, side > 0);
         let mut q = self.frame.stream(self.grid.item(i), self.now);
-        let (nx, ny) = (self.grid.nx, self.grid.ny);
-        let (cx, cy) = self.grid.coords_of(i);
-        let (c, n) = if AXIS == 0 { (cx, nx) } else { (cy, ny) };
-        let up = side > 0;
-        let moved = CellGrid::step(c, n, up);
-        let shift = wrap_shift(c, n, up, l);
-        let (cx, cy) = if AXIS == 0 {
-            q.xi += shift;
-            (moved, cy)
+        if AXIS == 0 {
+            q.xi += landing.shift;
         } else {
-            q.eta += shift;
-            (cx, moved)
-        };
-        // the cell column or row beyond the new one, on the same side
-        let new_cells = self.grid.beyond(AXIS, (cx, cy), CellGrid::step(moved, n, up));
-        if self.prefetch & prefetch::CROSSING_CELLS != 0 {
-            for c in new_cells {
+            q.eta += landing.shift;
+        }
+        if self.hints.crossing_cells {
+            for c in landing.beyond {
                 self.grid.prefetch_cell(c);
             }
         }
         *self.grid.item_mut(i) = q;
         self.grid.remove(i);
-        self.grid.insert_at(i, cx, cy);
+        self.grid.insert_at(i, landing.cell.0, landing.cell.1);
         let mut pe = self.sched(i);
         (pe.exit[AXIS], self.sched[i].exit_side[AXIS]) = if AXIS == 0 { self.exit_xi(i) } else { self.exit_eta(i) };
-        if self.prefetch & prefetch::QUEUE_SLOT != 0 {
+        if self.hints.queue_slot {
             // the scans below rarely bring the event forward: i's new slot
             // in the queue is most likely the one for the time known now
-            self.queue.prefetch_for(pe.time());
+            self.queue.prefetch_slot_for(pe.time());
         }
         if pe.coll_t.is_finite() && self.count[pe.partner as usize] != pe.partner_count {
             (pe.coll_t, pe.partner, pe.partner_count) = self.scan_stencil(i);
@@ -1161,11 +902,35 @@ impl<Q: EventQueue> System<Q> {
             self.queue.set(i, pe.time());
             return;
         }
-        let (best, partner) = self.scan_cells(&q, new_cells, (pe.coll_t, pe.partner));
+        let (best, partner) = self.scan_cells(&q, landing.beyond, (pe.coll_t, pe.partner));
         // (an old partner still valid has partner_count = count[partner])
         (pe.coll_t, pe.partner, pe.partner_count) = (best, partner, self.count_of(partner));
         self.store(i, pe);
         self.queue.set(i, pe.time());
+    }
+
+    /// Where disk k lands when it leaves its cell along `axis` (0: xi,
+    /// 1: eta) upwards (`up`) or downwards: the new cell's column and row,
+    /// the change of its coordinate (nonzero where it wraps round the
+    /// torus), and the three cells its 3x3 block newly holds (the column or
+    /// row beyond the new cell, on the same side). Without branches on the
+    /// side: which wall a disk leaves by is a coin toss.
+    #[inline(always)]
+    fn landing(&self, k: usize, axis: usize, up: bool) -> Landing {
+        let g = &self.grid;
+        let (cx, cy) = g.coords_of(k);
+        let (c, n) = if axis == 0 { (cx, g.nx) } else { (cy, g.ny) };
+        let moved = CellGrid::step(c, n, up);
+        let cell = if axis == 0 { (moved, cy) } else { (cx, moved) };
+        let beyond = g.beyond(axis, cell, CellGrid::step(moved, n, up));
+        Landing { cell, shift: wrap_shift(c, n, up, self.frame.l), beyond }
+    }
+
+    /// Next exit through the walls along `axis` of a disk in state `q` at
+    /// time `t` in cell `cell` (column, row).
+    #[inline(always)]
+    fn exit_along(&self, axis: usize, q: &Particle, cell: (usize, usize), t: f64) -> (f64, i8) {
+        if axis == 0 { self.exit_xi_at(q, cell.0, t) } else { self.exit_eta_at(q, cell.1, t) }
     }
 
     /// Predicts every disk's next event (all at `now`) into `sched` and
@@ -1229,11 +994,7 @@ impl<Q: EventQueue> System<Q> {
 
     /// Renumbers the disks (all at local time 0, wrapped) in the order of
     /// their cells, row by row: disks that can meet are then close in
-    /// memory. When it came (050aecf) it gained 1.3x at N = 2e4 and 1e5,
-    /// mostly through the TLB; since huge pages and the queue's hints,
-    /// disabling it measured 0.998x at 1e5 (12 interleaved rounds). It stays:
-    /// it costs about 1% there, and the sums over disks follow its order
-    /// (results would change in the last digits without it). The states
+    /// memory, and the sums over disks follow this order. The states
     /// move with the cell lists, which are rebuilt in the new numbering, and
     /// each [`Sched`] line moves whole: of it only the collapse watch
     /// survives a rebuild (the predictions are redone next), but one 64-byte
@@ -1294,9 +1055,9 @@ impl<Q: EventQueue> System<Q> {
         self.now = 0.0;
         self.last_event_time = 0.0;
         self.renumber_by_cell();
-        // the disk hinted ahead was numbered before (the queue's walk
+        // the disk named ahead was numbered before (the queue's walk
         // starts again too)
-        self.clear_pipeline();
+        self.pipeline.clear();
         self.predict_all();
         self.queue.rebuild(&self.times, 0.0, rate);
         self.next_remap = if a != 0.0 { (0.5 * a.signum() - self.frame.gamma0) / a } else { f64::INFINITY };
@@ -1402,7 +1163,7 @@ mod tests {
         for (n, cell_width) in [(300, 5.0), (40, 1.2)] {
             let params = SystemParams { n_particles: n, density: 0.05, alpha: 0.9, shear_rate: 0.02, initial_temperature: 1.0 };
             let config = Config { cell_width, ..Config::default() };
-            let mut s: System = System::with_config(&params, 11, config).unwrap();
+            let mut s = System::with_config(&params, 11, config).unwrap();
             s.advance_collisions(5 * n as u64).unwrap();
             let (m, h) = s.observables();
             assert_eq!(m, s.moments());
@@ -1425,30 +1186,28 @@ mod tests {
         }
     }
 
-    /// Prefetches are hints only: with none, the hints alone, every one
-    /// (the default from PREFETCH_DEEP_MIN_N on) and a choice switched at
-    /// every step, the trajectory is the same bit for bit.
+    /// Prefetches are hints only: under every policy, and with the policy
+    /// switched at every step, the trajectory is the same bit for bit.
     #[test]
-    fn prefetch_choices_change_nothing() {
+    fn prefetch_policies_change_nothing() {
         let params = SystemParams { n_particles: 400, density: 0.02, alpha: 0.9, shear_rate: 0.01, initial_temperature: 0.1 };
-        let new = |bits: u8| {
-            let mut s: System = System::new(&params, 5).unwrap();
-            s.set_prefetch(bits);
+        let new = |policy| {
+            let mut s = System::new(&params, 5).unwrap();
+            s.set_prefetch_policy(policy);
             s
         };
-        assert_eq!(System::new(&params, 5).unwrap().prefetch(), prefetch::HINTS);
-        assert_eq!(prefetch::default_for(PREFETCH_DEEP_MIN_N), prefetch::ALL & !prefetch::PIPELINE);
-        assert_eq!(prefetch::default_for(PIPELINE_MIN_N), prefetch::HINTS | prefetch::QUEUE_SLOT | prefetch::PIPELINE);
-        let mut runs = [new(0), new(prefetch::HINTS), new(prefetch::ALL), new(0)];
+        assert_eq!(System::new(&params, 5).unwrap().prefetch_policy(), PrefetchPolicy::Hints);
+        let mut runs: Vec<System> = PrefetchPolicy::ALL.into_iter().map(new).collect();
+        runs.push(new(PrefetchPolicy::Off));
+        let switched = runs.len() - 1;
         let bits = |s: &System| s.state().iter().flat_map(|q| [q.0, q.1, q.2, q.3]).map(f64::to_bits).collect::<Vec<_>>();
-        for round in 0..5u8 {
-            for s in &mut runs[..3] {
+        for round in 0..5usize {
+            for s in &mut runs[..switched] {
                 s.advance_collisions(2000).unwrap();
             }
-            for k in 0..2000u32 {
-                let choice = (k as u8).wrapping_mul(7).wrapping_add(round) & prefetch::ALL;
-                runs[3].set_prefetch(choice);
-                runs[3].advance_collisions(1).unwrap();
+            for k in 0..2000usize {
+                runs[switched].set_prefetch_policy(PrefetchPolicy::ALL[(7 * k + round) % PrefetchPolicy::ALL.len()]);
+                runs[switched].advance_collisions(1).unwrap();
             }
             let want = bits(&runs[0]);
             for s in &runs[1..] {

@@ -14,7 +14,7 @@ use rand_distr::StandardNormal;
 /// tight.
 pub fn place<R: rand::Rng>(n: usize, l: f64, rng: &mut R) -> Result<Vec<(f64, f64)>, SimError> {
     let density = n as f64 / (l * l);
-    let err = |attempts| SimError::Placement { n, density, packing: density * std::f64::consts::PI / 4.0, attempts };
+    let err = |attempts| SimError::Placement { n, density, packing: crate::params::packing_fraction(density), attempts };
     let max_attempts = 200 * n as u64 + 10_000;
     if let Some(p) = rsa(n, l, rng, max_attempts) {
         return Ok(p);

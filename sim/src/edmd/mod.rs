@@ -6,10 +6,12 @@
 //! - [`geometry`]: the sheared (Lagrangian) frame in which the Lees-Edwards
 //!   box is a plain torus and disks move with their peculiar velocity;
 //! - [`cells`]: cell lists on that torus (cells move with the flow);
-//! - [`queue`]: calendar queue (and a tournament tree for comparison);
+//! - [`queue`]: the calendar queue of events;
 //! - [`collision`]: contact prediction and eq. `collisionRule`;
 //! - [`init`]: random non-overlapping positions and a Maxwellian;
 //! - [`engine`]: the event loop, strain remaps and clock rebasing;
+//! - [`prefetch`]: which memory hints the event loop issues;
+//! - [`tuning`]: the engine's numerics that change speed, not physics;
 //! - [`run`] here: the transient and the sampled measurement window.
 
 pub mod cells;
@@ -17,9 +19,13 @@ pub mod collision;
 pub mod engine;
 pub mod geometry;
 pub mod init;
+pub mod prefetch;
 pub mod queue;
+pub mod tuning;
 
-pub use engine::{Config, Event, System, prefetch};
+pub use engine::{Event, System};
+pub use prefetch::PrefetchPolicy;
+pub use tuning::{Config, TUNING};
 
 /// Uniform numbers in [0, 1) from a seeded xorshift64, for the engine's unit tests (cheap and
 /// independent of the `rand` API).

@@ -1,66 +1,18 @@
-//! Event queues holding exactly one scheduled time per particle.
+//! The event queue: a calendar queue (Brown 1988) holding exactly one
+//! scheduled time per disk.
 //!
-//! Each particle owns one slot, so rescheduling replaces its entry in place and
-//! stale entries never accumulate; validity of a pair event is checked on pop
-//! through the partner's collision counter (see `engine`).
-//!
-//! [`CalendarQueue`] (Brown 1988) has O(1) expected cost per operation when
-//! the bucket width tracks the event rate; [`TournamentTree`] is the
-//! O(log N) alternative, kept for comparison (`edmd-bench --queue tree`).
+//! Each disk owns one node, so rescheduling replaces its entry in place and
+//! stale entries never accumulate; the validity of a pair event is checked
+//! on pop through the partner's collision counter (see `engine`). With the
+//! bucket width tracking the event rate, every operation has O(1) expected
+//! cost. (A tournament tree, the O(log N) alternative, is in the `bench`
+//! crate for comparison.)
 
 use super::collision::select;
+use super::tuning::TUNING;
 
-pub trait EventQueue {
-    fn with_capacity(n: usize) -> Self;
-    /// Replaces all entries; `now` is the current time, `rate` the expected
-    /// number of events per unit time (0 if unknown).
-    fn rebuild(&mut self, times: &[f64], now: f64, rate: f64);
-    fn set(&mut self, i: usize, t: f64);
-    /// The earliest entry (index, time); time is infinite if nothing is scheduled.
-    fn min(&mut self) -> (usize, f64);
-    /// [`EventQueue::min`], calling `hint` with particles whose events are
-    /// due soon after it, so that the caller can prefetch their data. Hints
-    /// change nothing in the queue or in the order of events. (With
-    /// [`EventQueue::set_walk_ahead`] the walk's hint may be any particle:
-    /// one due days on, in a later year or never, or particle 0 while the
-    /// walk stands on a sentinel, which has no branch to skip it.)
-    #[inline(always)]
-    fn min_hinting(&mut self, hint: impl FnMut(usize)) -> (usize, f64) {
-        let _ = hint;
-        self.min()
-    }
-    /// Prefetches what [`EventQueue::set`] to time `t` would touch first
-    /// (a hint only).
-    #[inline(always)]
-    fn prefetch_for(&self, t: f64) {
-        let _ = t;
-    }
-    /// After [`EventQueue::min_hinting`] with [`EventQueue::set_walk_ahead`]:
-    /// a particle whose event comes several events later and that it has
-    /// just hinted (usize::MAX for none). A guess for prefetching only.
-    #[inline(always)]
-    fn hinted_ahead(&self) -> usize {
-        usize::MAX
-    }
-    /// Walk and hint the lists of buckets a few days ahead
-    /// ([`EventQueue::hinted_ahead`]), if the queue can.
-    fn set_walk_ahead(&mut self, on: bool) {
-        let _ = on;
-    }
-    /// Hint further ahead in [`EventQueue::min_hinting`] (if the queue can).
-    fn set_lookahead(&mut self, on: bool) {
-        let _ = on;
-    }
-    /// Bytes of the arrays the event loop touches (for the cost analysis of
-    /// `edmd-bench`).
-    fn bytes(&self) -> usize;
-}
-
-/// Mean number of due events per calendar bucket (bucket width = this / event rate).
-pub const BUCKET_EVENTS: f64 = 2.0;
-
-/// A particle's entry (its time, infinite when not queued, and its links)
-/// or a bucket's sentinel, in 16 bytes: four to a cache line.
+/// A disk's entry (its time, infinite when not queued, and its links) or a
+/// bucket's sentinel, in 16 bytes: four to a cache line.
 #[derive(Debug, Clone, Copy)]
 struct Node {
     time: f64,
@@ -71,13 +23,10 @@ struct Node {
 /// Calendar queue with unsorted buckets.
 ///
 /// Each bucket is a circular doubly linked list through its own sentinel
-/// node (nodes `n..n + buckets`), and the particles with no finite time sit
-/// on one more such list, so linking and unlinking never test for an end of
+/// node (nodes `n..n + buckets`), and the disks with no finite time sit on
+/// one more such list, so linking and unlinking never test for an end of
 /// list: such tests are coin tosses for the branch predictor when buckets
-/// hold one or two entries. (Array buckets were measured too: with lazy
-/// deletion, more instructions and more cache misses; with one cache line
-/// per bucket, swap-remove and a spill list, the same trajectory bit for bit
-/// but 0.8x at N = 2000 and slower still at 1e5.)
+/// hold one or two entries.
 #[derive(Debug, Clone)]
 pub struct CalendarQueue {
     node: Vec<Node>,
@@ -88,8 +37,8 @@ pub struct CalendarQueue {
     finite: usize,
     /// Hint the second entry of the next bucket too.
     lookahead: bool,
-    /// [`EventQueue::set_walk_ahead`]: one walk over the buckets' lists,
-    /// day after day, some days ahead of the current one ([`WALK_DAYS`]), one
+    /// [`CalendarQueue::set_walk_ahead`]: one walk over the buckets' lists,
+    /// day after day, some days ahead of the current one (`TUNING.walk`), one
     /// entry per pop (the node of the entry reached at one pop is prefetched
     /// then and read at the next). `walk` is the entry reached, or the
     /// sentinel of `walk_day` once that day's list is done; `walk_out` the
@@ -99,29 +48,6 @@ pub struct CalendarQueue {
     walk: usize,
     walk_out: usize,
 }
-
-/// The walk of [`EventQueue::set_walk_ahead`], in calendar days (about two
-/// events, so about two pops, each) ahead of the current one: it starts
-/// `WALK_DAYS.1` ahead, starts there again when it has fallen to less than
-/// `WALK_DAYS.0` ahead, and waits while it is more than `WALK_DAYS.2` ahead.
-/// It sees each day's list a few days before the day comes, so the entries
-/// that events add later are not named, but it runs about as fast as the
-/// pops, and rarely waits or jumps: its branches are then predictable.
-/// Against two walks, one over the even and one over the odd days, each
-/// idle at the end of its day's list and restarted when the day changed
-/// (which took both cases as coin tosses), as they were just before, when
-/// their steps were already chosen without branches: 20 fewer
-/// mispredictions and 174 fewer instructions per collision at N =
-/// 2000 with the pipeline forced on (valgrind), and at N = 1e5 1.066x with
-/// days (2, 3, 5), 1.074x and 1.075x with (1, 3, 5), 1.08-1.10x for
-/// (1, 3..8, 6..16) and 1.093x with these (`--prefetch-ab`, 300 chunks of
-/// 0.1, the choice a temporary bit). In a synthetic test
-/// (`walks_ahead_name_events_several_pops_early`) one walk named the
-/// events of 99.2% of the pops two to 31 pops before they came, the two
-/// 87.4%. Earlier, the two walks had gained 1.12-1.14x at 1e5 where one
-/// walk over a single day, idle at its end, gained 1.08-1.10x (60% of the
-/// events staged), and three and four walks ran 0.94x.
-const WALK_DAYS: (i64, i64, i64) = (1, 6, 12);
 
 impl CalendarQueue {
     /// Sentinel of the list of particles with no finite time.
@@ -183,7 +109,7 @@ impl CalendarQueue {
         self.sentinel_of_day(self.key(t).max(self.cur))
     }
 
-    /// One step of the walk ahead ([`WALK_DAYS`]), without branches: on
+    /// One step of the walk ahead (`TUNING.walk`), without branches: on
     /// along the day's list; from its end, to the first entry of the next
     /// day, or of the day after when the next is empty; back to the start
     /// when it has fallen behind; nowhere while it is too far ahead. Names
@@ -193,7 +119,7 @@ impl CalendarQueue {
     #[inline(always)]
     fn step_walk(&mut self, hint: &mut impl FnMut(usize)) {
         let n = self.n;
-        let (min_days, start_days, max_days) = WALK_DAYS;
+        let (min_days, start_days, max_days) = (TUNING.walk.restart_below, TUNING.walk.start, TUNING.walk.wait_beyond);
         let (day, at) = (self.walk_day, self.walk);
         // at a sentinel the day is done (its `next` is the list's first
         // entry again); its node was prefetched at the last pop otherwise
@@ -212,7 +138,7 @@ impl CalendarQueue {
         (self.walk, self.walk_day) = (w, d);
         self.walk_out = select((w < n) & !wait, w, usize::MAX);
         let h = select(w < n, w, 0);
-        crate::prefetch::prefetch(&self.node, h);
+        crate::memory_hint::prefetch_line(&self.node, h);
         hint(h);
     }
 
@@ -228,13 +154,10 @@ impl CalendarQueue {
         }
         self.finite = 0;
     }
-}
 
-impl EventQueue for CalendarQueue {
-    fn with_capacity(n: usize) -> Self {
-        // 2-4 buckets per particle: with 16-byte nodes, N, N/2 and 4N buckets
-        // measured 0.98x, 0.93x and 1.00x at N = 1e5
-        let nb = (2 * n).next_power_of_two().max(16);
+    /// An empty queue for n disks.
+    pub fn with_capacity(n: usize) -> Self {
+        let nb = (TUNING.buckets_per_disk * n).next_power_of_two().max(16);
         let unqueued = Node { time: f64::INFINITY, next: 0, prev: 0 };
         let mut q = Self {
             node: vec![unqueued; n + nb + 1],
@@ -258,7 +181,9 @@ impl EventQueue for CalendarQueue {
         q
     }
 
-    fn rebuild(&mut self, times: &[f64], now: f64, rate: f64) {
+    /// Replaces all entries; `now` is the current time, `rate` the expected
+    /// number of events per unit time (0 if unknown).
+    pub fn rebuild(&mut self, times: &[f64], now: f64, rate: f64) {
         assert_eq!(times.len(), self.n, "one time per particle");
         let rate = if rate > 0.0 && rate.is_finite() {
             rate
@@ -267,8 +192,7 @@ impl EventQueue for CalendarQueue {
             let (s, c) = times.iter().filter(|t| t.is_finite()).fold((0.0, 0usize), |(s, c), t| (s + (t - now).max(0.0), c + 1));
             if c == 0 || s <= 0.0 { 1.0 } else { (c * c) as f64 / s }
         };
-        // about BUCKET_EVENTS due events per bucket
-        let width = BUCKET_EVENTS / rate;
+        let width = TUNING.bucket_events / rate;
         self.inv_width = 1.0 / width;
         self.clear();
         self.cur = (now * self.inv_width) as i64;
@@ -280,66 +204,67 @@ impl EventQueue for CalendarQueue {
         self.reset_walk();
     }
 
-    // always inlined: one call per event, and the event loop's AVX-512
-    // build (`crate::wide`) compiles only what is inlined into it
+    /// Reschedules disk i to time t (infinite: not queued). Always inlined:
+    /// the event loop's AVX-512 build (`crate::wide`) compiles only what is
+    /// inlined into it.
     #[inline(always)]
-    fn set(&mut self, i: usize, t: f64) {
+    pub fn set(&mut self, i: usize, t: f64) {
         self.unlink(i);
         self.link(i, t);
     }
 
+    /// The earliest entry (disk, time); the time is infinite if nothing is queued.
     #[inline(always)]
-    fn min(&mut self) -> (usize, f64) {
+    pub fn min(&mut self) -> (usize, f64) {
         self.min_hinting(|_| {})
     }
 
-    fn bytes(&self) -> usize {
+    /// Bytes of the nodes (what the event loop touches).
+    pub fn bytes(&self) -> usize {
         std::mem::size_of_val(self.node.as_slice())
     }
 
-    fn set_lookahead(&mut self, on: bool) {
+    /// Hint the second entry of the next bucket too in [`CalendarQueue::min_hinting`].
+    pub fn set_lookahead(&mut self, on: bool) {
         self.lookahead = on;
     }
 
-    fn set_walk_ahead(&mut self, on: bool) {
+    /// Walk the buckets' lists a few days ahead at each pop and hint the
+    /// entries met ([`CalendarQueue::hinted_ahead`]).
+    pub fn set_walk_ahead(&mut self, on: bool) {
         self.walk_ahead = on;
         self.reset_walk();
     }
 
-    /// (When there were two walks, the compiler read both entries as one
-    /// 16-byte load, which could not take its data from `min_hinting`'s two
-    /// 8-byte stores and waited for them to reach the cache, behind older
-    /// stores to lines still in memory: 8.6-12.4% of `perf`'s samples at
-    /// N = 1e5. One 8-byte load of one 8-byte store is forwarded.)
+    /// After [`CalendarQueue::min_hinting`] with the walk ahead on: a disk
+    /// whose event comes several events later and that it has just hinted
+    /// (usize::MAX for none). A guess, for prefetching only. (One 8-byte
+    /// field, so the load is forwarded from the store that wrote it.)
     #[inline(always)]
-    fn hinted_ahead(&self) -> usize {
+    pub fn hinted_ahead(&self) -> usize {
         self.walk_out
     }
 
-    /// The sentinel of the bucket for `t` (the list that `set` links into).
+    /// Prefetches the sentinel of the bucket that [`CalendarQueue::set`] to
+    /// time `t` links into (a hint only).
     #[inline(always)]
-    fn prefetch_for(&self, t: f64) {
-        crate::prefetch::prefetch(&self.node, self.bucket_of(t));
+    pub fn prefetch_slot_for(&self, t: f64) {
+        crate::memory_hint::prefetch_line(&self.node, self.bucket_of(t));
     }
 
-    /// Hints every entry of the current bucket (the ones met while looking
-    /// for the minimum; the others due in it come next) and the first entry
-    /// of the next bucket, read from its sentinel (the sentinels are visited
-    /// in order, so that read hits the cache), and with
-    /// [`EventQueue::set_lookahead`] the second entry of the next bucket too,
-    /// read from the first (prefetched at the pops before). At the paper's
-    /// parameters the disk of an event had been hinted at the pop before in
-    /// 78% of pops without the lookahead (N = 2000 and 2e4), 82% with it; it
-    /// gains 1.01-1.03x at N = 1e5 and costs a little at 2000 (see
-    /// `engine::prefetch`; hinting the first entry two buckets on when the
-    /// next bucket is empty added nothing measurable: the lookahead gained
-    /// 1.015-1.019x with it, 1.012-1.017x without).
-    /// Walking the next bucket's whole list to cover more was measured
-    /// slower: its nodes are themselves cache misses. With the walk on
-    /// ([`EventQueue::set_walk_ahead`]) the hints of the current bucket's
-    /// entries still pay: leaving them out measured 0.98x at N = 1e5.
+    /// [`CalendarQueue::min`], calling `hint` with disks whose events are
+    /// due soon after it, so that the caller can prefetch their data: every
+    /// entry of the current bucket (the ones met while looking for the
+    /// minimum; the others due in it come next) and the first entry of the
+    /// next bucket, read from its sentinel (the sentinels are visited in
+    /// order, so that read hits the cache); with the lookahead, the second
+    /// entry of the next bucket too; with the walk ahead, the entry the walk
+    /// reaches instead of the next bucket's. Hints change nothing in the
+    /// queue or in the order of events; the walk's hint may be any disk (one
+    /// due days on, in a later year or never, or disk 0 while the walk stands
+    /// on a sentinel).
     #[inline(always)]
-    fn min_hinting(&mut self, mut hint: impl FnMut(usize)) -> (usize, f64) {
+    pub fn min_hinting(&mut self, mut hint: impl FnMut(usize)) -> (usize, f64) {
         if self.finite == 0 {
             return (0, f64::INFINITY);
         }
@@ -366,15 +291,14 @@ impl EventQueue for CalendarQueue {
                 if self.walk_ahead {
                     self.step_walk(&mut hint);
                 }
-                // the walk named the next bucket's entries days ago (hinting
-                // its first entry again as well: 0.99x at N = 1e5)
+                // the walk named the next bucket's entries days ago
                 if next < self.n && !self.walk_ahead {
-                    crate::prefetch::prefetch(&self.node, next);
+                    crate::memory_hint::prefetch_line(&self.node, next);
                     hint(next);
                     if self.lookahead {
                         let after = self.node[next].next as usize;
                         if after < self.n {
-                            crate::prefetch::prefetch(&self.node, after);
+                            crate::memory_hint::prefetch_line(&self.node, after);
                             hint(after);
                         }
                     }
@@ -392,73 +316,20 @@ impl EventQueue for CalendarQueue {
     }
 }
 
-/// Complete binary tournament tree over the particles' times.
-#[derive(Debug, Clone)]
-pub struct TournamentTree {
-    leaves: usize,
-    time: Vec<f64>,
-    node: Vec<u32>,
-}
-
-impl TournamentTree {
-    #[inline]
-    fn winner(&self, a: u32, b: u32) -> u32 {
-        if self.time[b as usize] < self.time[a as usize] { b } else { a }
-    }
-}
-
-impl EventQueue for TournamentTree {
-    fn with_capacity(n: usize) -> Self {
-        let leaves = n.next_power_of_two().max(2);
-        let mut t = Self { leaves, time: vec![f64::INFINITY; leaves], node: vec![0; 2 * leaves] };
-        for i in 0..leaves {
-            t.node[leaves + i] = i as u32;
-        }
-        t
-    }
-
-    fn rebuild(&mut self, times: &[f64], _now: f64, _rate: f64) {
-        self.time[..times.len()].copy_from_slice(times);
-        for k in (1..self.leaves).rev() {
-            self.node[k] = self.winner(self.node[2 * k], self.node[2 * k + 1]);
-        }
-    }
-
-    #[inline]
-    fn set(&mut self, i: usize, t: f64) {
-        self.time[i] = t;
-        let mut k = (self.leaves + i) / 2;
-        while k >= 1 {
-            self.node[k] = self.winner(self.node[2 * k], self.node[2 * k + 1]);
-            k /= 2;
-        }
-    }
-
-    fn bytes(&self) -> usize {
-        std::mem::size_of_val(self.time.as_slice()) + std::mem::size_of_val(self.node.as_slice())
-    }
-
-    #[inline]
-    fn min(&mut self) -> (usize, f64) {
-        let w = self.node[1] as usize;
-        (w, self.time[w])
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// Both queues against a linear scan on a random schedule/pop sequence;
+    /// The queue against a linear scan on a random schedule/pop sequence;
     /// `min_hinting` against `min` (same answer, hints only of queued
-    /// particles due no earlier). Returns the fraction of pops whose
-    /// particle was hinted at the pop before.
-    fn exercise<Q: EventQueue + Clone>() -> f64 {
+    /// disks due no earlier). Returns the fraction of pops whose disk was
+    /// hinted at the pop before.
+    fn exercise() -> f64 {
         let n = 300;
         let mut rnd = crate::edmd::test_uniform(12345u64);
         let mut times: Vec<f64> = (0..n).map(|_| rnd() * 10.0).collect();
         times[7] = f64::INFINITY;
-        let mut q = Q::with_capacity(n);
+        let mut q = CalendarQueue::with_capacity(n);
         q.rebuild(&times, 0.0, 0.0);
         let (mut hinted, mut foreseen) = (Vec::new(), 0usize);
         let steps = 20_000;
@@ -493,12 +364,12 @@ mod tests {
 
     #[test]
     fn calendar_queue_pops_in_order() {
-        let foreseen = exercise::<CalendarQueue>();
+        let foreseen = exercise();
         // the hints are worth their cost only if they often name the next event
         assert!(foreseen > 0.5, "next event hinted at {foreseen:.3} of the pops");
     }
 
-    /// The walk ahead ([`EventQueue::set_walk_ahead`]) changes no pop, names
+    /// The walk ahead ([`CalendarQueue::set_walk_ahead`]) changes no pop, names
     /// only queued particles whose events are still to come, nearly all of
     /// them due within its window of days, and reaches most events some pops
     /// before they come: what the engine's pipeline needs to be worth its
@@ -516,7 +387,7 @@ mod tests {
         q.set_walk_ahead(true);
         let (steps, mut in_window, mut named, mut early, mut on_day) = (20_000, 0usize, 0usize, 0usize, 0usize);
         let mut recent: Vec<usize> = Vec::new();
-        let (min_days, _, max_days) = WALK_DAYS;
+        let (min_days, max_days) = (TUNING.walk.restart_below, TUNING.walk.wait_beyond);
         for _ in 0..steps {
             let (i, t) = q.min_hinting(|_| {});
             assert_eq!(plain.min(), (i, t));
@@ -545,7 +416,8 @@ mod tests {
         assert!(on_day > 0.99, "{on_day:.4} of the named entries on the walk's day");
         assert!(named > steps / 2, "{named} entries named in {steps} pops");
         eprintln!(
-            "walk ahead: {named} named in {steps} pops, {in_window:.3} due {min_days} to {} days on, {early:.3} of pops named early",
+            "walk ahead: {named} named in {steps} pops, {in_window:.3} due {min_days} to {} days on, {early:.3} of pops named \
+            early",
             max_days + 2
         );
         assert!(in_window > 0.9, "{in_window:.3} of the named entries in the walk's window of days");
@@ -578,10 +450,5 @@ mod tests {
         q.rebuild(&times, 0.0, 0.7);
         let after = named(&mut q, &mut times);
         assert!(before > 4500 && after > 4500, "named in 5000 pops: {before} before the rebuild, {after} after");
-    }
-
-    #[test]
-    fn tournament_tree_pops_in_order() {
-        assert_eq!(exercise::<TournamentTree>(), 0.0, "the tree gives no hints");
     }
 }

@@ -2,27 +2,18 @@
 //! large allocations, for the binaries that run the engines.
 //!
 //! Above about 2e4 disks the EDMD working set (about 200 bytes per disk)
-//! outgrows both the L2 cache and the reach of the TLB with 4 KiB pages; each
-//! event touches records anywhere in it, so page walks add to the cache
-//! misses. With the large arrays on 2 MiB pages `edmd-bench --n 100000` runs
-//! 1.2x faster here (median ratio of 10 interleaved `scripts/bench-ab`
-//! rounds); small systems (N = 2000: arrays of ~100 KiB) are below the
-//! threshold and unchanged. Results do not depend on where memory lives.
+//! outgrows the reach of the TLB with 4 KiB pages, and each event touches
+//! records anywhere in it, so page walks add to the cache misses. Allocations
+//! of at least [`THRESHOLD`] bytes are rounded up to whole huge pages,
+//! aligned to 2 MiB and marked `MADV_HUGEPAGE` before they are first touched,
+//! so that all of such an array lies on huge pages (at the cost of at most
+//! one page per allocation). The kernel faults them in as huge pages when
+//! `/sys/kernel/mm/transparent_hugepage/enabled` is `madvise` or `always`;
+//! otherwise, and off Linux, this is the system allocator. Results do not
+//! depend on where memory lives; the measured gains are in
+//! `bench/results/2026-12-15-vm-engine-tuning/`.
 //!
-//! Allocations of at least [`THRESHOLD`] bytes (1 MiB) are rounded up to
-//! whole huge pages, aligned to 2 MiB and marked `MADV_HUGEPAGE` before they
-//! are first touched, so that every one of them lies on huge pages (at most
-//! one page, 2 MiB, more per allocation). With the threshold at 4 MiB and
-//! no rounding, as before, at N = 5e4 no array got a huge page (the largest
-//! is 3.2 MiB) and at 1e5 the queue (3.7 MiB) and four more arrays did
-//! not; rounding from 1 MiB ran 1.06x faster at 5e4, 1.02x at 1e5 and the
-//! same at 2e4 (two systems in one process, run in turn, 60 rounds in each
-//! order; quartiles about +-0.08). The kernel can
-//! fault them in as huge pages (when `/sys/kernel/mm/transparent_hugepage/enabled`
-//! is `madvise` or `always`; with `never`, or off Linux, this is the system
-//! allocator). Everything else goes to the system allocator unchanged.
-//!
-//! Use in a binary: `#[global_allocator] static ALLOC: sim::huge_pages::HugePageAlloc = sim::huge_pages::HugePageAlloc;`
+//! Use in a binary: `#[global_allocator] static ALLOC: host::huge_pages::HugePageAlloc = host::huge_pages::HugePageAlloc;`
 
 use std::alloc::{GlobalAlloc, Layout, System};
 
@@ -33,7 +24,7 @@ pub const HUGE_PAGE: usize = 2 << 20;
 /// to a whole number of them.
 pub const THRESHOLD: usize = HUGE_PAGE / 2;
 
-/// See the module doc.
+/// The allocator of the module doc.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct HugePageAlloc;
 
@@ -65,6 +56,14 @@ fn advise(ptr: *mut u8, size: usize) {
     }
     #[cfg(not(target_os = "linux"))]
     let _ = (ptr, size);
+}
+
+/// Memory of this process on transparent huge pages (`AnonHugePages` of
+/// `/proc/self/smaps_rollup`, Linux), to see whether the allocator took effect.
+pub fn huge_pages_kib() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/smaps_rollup").ok()?;
+    let line = s.lines().find(|l| l.starts_with("AnonHugePages:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
 }
 
 // SAFETY: every method forwards to `System` with the layout `backing`

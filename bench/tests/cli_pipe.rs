@@ -1,6 +1,6 @@
 //! The command-line tools stop quietly when their reader goes away
 //! (`edmd-bench --latency | head -1`), as Unix filters do, instead of
-//! panicking on the next line they print (see `sim::sigpipe`).
+//! panicking on the next line they print (see `host::sigpipe`).
 
 #[cfg(unix)]
 #[test]

@@ -1,16 +1,13 @@
-//! Software prefetch: a hint to the memory system that never changes a result.
-//!
-//! At large N the event loop waits on memory: each event belongs to a disk
-//! at a random place in the arrays (events are taken in time order, not in
-//! space). The calendar queue knows which disks come next, and prefetching
-//! their records while the current event is processed overlaps those misses
-//! with useful work (`edmd::queue::EventQueue::min_hinting`).
+//! The CPU's prefetch instruction: a hint to the memory system that never
+//! changes a result. The EDMD event loop uses it to overlap the cache misses
+//! of coming events with the current one (which hints it issues is
+//! [`crate::edmd::PrefetchPolicy`]).
 
 /// Asks the CPU to bring the cache line of `v[i]` into the first-level
 /// cache. Any index is allowed: out of range the hint is wasted, never a
 /// fault, and no memory is read.
 #[inline(always)]
-pub fn prefetch<T>(v: &[T], i: usize) {
+pub fn prefetch_line<T>(v: &[T], i: usize) {
     #[cfg(target_arch = "x86_64")]
     {
         // wrapping: forming an out-of-range address is then defined
@@ -26,7 +23,7 @@ pub fn prefetch<T>(v: &[T], i: usize) {
 
 #[cfg(test)]
 mod tests {
-    use super::prefetch;
+    use super::prefetch_line;
 
     /// In range, one past the end, far out of range and on an empty slice:
     /// no fault, and the data are untouched.
@@ -34,9 +31,9 @@ mod tests {
     fn prefetch_is_harmless_for_any_index() {
         let v: Vec<u64> = (0..1000).collect();
         for i in [0, 1, 999, 1000, 1 << 20, usize::MAX / 16, usize::MAX] {
-            prefetch(&v, i);
+            prefetch_line(&v, i);
         }
-        prefetch::<u8>(&[], 5);
+        prefetch_line::<u8>(&[], 5);
         assert!(v.iter().enumerate().all(|(k, &x)| x == k as u64));
     }
 }
