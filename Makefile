@@ -24,7 +24,8 @@ endif
 TIMED   := TIMINGS=$(DATA)/provenance/timings.tsv scripts/timed
 
 .PHONY: all help build figures test unit-tests check-figures update-figure-references mutants \
-        paper stress bench bench-error fmt-check clippy workflow-env workflow test-workflow test-slurm
+        paper stress bench bench-error fmt-check clippy workflow-env workflow test-workflow test-slurm \
+        browser-env paper-browser-check paper-pdf
 
 all: figures
 
@@ -34,6 +35,8 @@ help:
 	@echo "make check-figures [PROFILE=...]      rerun a profile and compare its figures with figures/reference"
 	@echo "make update-figure-references [PROFILE=...]  deliberately rewrite the committed references"
 	@echo "make paper [PROFILE=...]             render the reproduction report paper/build/index.html"
+	@echo "make paper-browser-check [PROFILE=...]  the report in headless Chromium: checks and screenshots"
+	@echo "make paper-pdf [PROFILE=...]         the report as paper/build/report.pdf, checked page by page"
 	@echo "make workflow [PROFILE=...]          figures and report through Snakemake (workflow/Snakefile), local"
 	@echo "make test-workflow                   the workflow against make figures PROFILE=quick (part of make test)"
 	@echo "make test-slurm                      the quick profile through a real one-node Slurm on this machine"
@@ -72,6 +75,22 @@ paper: build
 	$(TIMED) paper-$(PROFILE) $(BIN)/paper --out paper/build/index.html --profile $(PROFILE) \
 	    --data $(DATA) --figures-out $(FIGOUT)
 	$(BIN)/paper --check paper/build/index.html --profile $(PROFILE) --data $(DATA) --figures-out $(FIGOUT)
+
+# The report in a real browser: headless Chromium (Debian's chromium) and poppler-utils
+# (pdftoppm, pdfinfo), installed with apt when missing (needs root).
+browser-env:
+	@if ! command -v chromium >/dev/null || ! command -v pdftoppm >/dev/null; then \
+	    (apt-get update -q && apt-get install -y -q chromium poppler-utils) >/dev/null || \
+	    { echo "browser-env: apt-get install chromium poppler-utils failed (needs root)" >&2; exit 1; }; fi
+
+# images decoded, formulas with a box, no console error, no sideways scrolling at 1280 and 390 px,
+# table-of-contents links resolve; full-page screenshots paper/build/screenshot-{desktop,phone}.png
+paper-browser-check: paper browser-env
+	$(BIN)/paper-browser check paper/build/index.html --out paper/build
+
+paper-pdf: paper browser-env
+	$(BIN)/paper-browser pdf paper/build/index.html paper/build/report.pdf
+	$(BIN)/paper-browser pdf-check paper/build/report.pdf
 
 # The workflow (workflow/Snakefile): Snakemake and its Slurm executor plugin in a project-local
 # virtual environment, installed from the pinned workflow/requirements.txt.

@@ -25,7 +25,11 @@ pub fn warning_box(items: &[String]) -> String {
     )
 }
 
+/// The whole page. Every table sits in a box of its own that scrolls
+/// sideways when the table is wider than the column (a phone, the wide
+/// diagnosis tables), so that the page itself never does.
 pub fn page(title: &str, toc: &[(String, String)], body: &str, warnings: &str) -> String {
+    let body = body.replace("<table", "<div class=\"scroll\"><table").replace("</table>", "</table></div>");
     let toc_items: String = toc.iter().map(|(id, t)| format!("<li><a href=\"#{}\">{}</a></li>", attr(id), text(t))).collect();
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
@@ -87,5 +91,16 @@ ul.conclusions li { margin: 0.3rem 0; } p.reading { font-size: 0.95rem; }
 .hash { font-family: "DejaVu Sans Mono", monospace; font-size: 0.72rem; }
 .appendix { font-size: 0.9rem; }
 blockquote { margin: 0.6rem 1.5rem; color: #333; font-size: 0.95rem; }
-@media print { main { max-width: none; } a { color: inherit; } nav.toc ol { columns: 2; } figure, table { break-inside: avoid; } }
+.scroll { overflow-x: auto; margin: 0.8rem 0; }
+p code, li code, .erratum code { overflow-wrap: anywhere; }
+.scroll > table { margin: 0 auto; }
+@media (max-width: 600px) {
+  html { font-size: 15px; } main { padding: 1.2rem 0.8rem 3rem; } nav.toc ol { columns: 1; }
+  .abstract { margin: 1rem 0; } blockquote { margin: 0.6rem 0.6rem; } }
+@page { size: A4; margin: 15mm 12mm 16mm; }
+@media print {
+  html { font-size: 9.5pt; } main { max-width: none; padding: 0; } a { color: inherit; }
+  nav.toc ol { columns: 2; } .scroll { overflow: visible; } table { font-size: 6.8pt; }
+  figure, tr, .verdict { break-inside: avoid; } thead { display: table-header-group; }
+  h2, h3, caption { break-after: avoid; } }
 "#;
