@@ -193,6 +193,9 @@ fn select(fig: &str, panel_x: XVar, key: &str, s: &SeriesSpec, t: &Tables) -> Re
         return Err(missing(if matches!(s, SeriesSpec::Points { .. }) { "reduced" } else { "theory" }, filter));
     }
     out.sort_by(|a, b| a.0.x.total_cmp(&b.0.x));
+    if let SeriesSpec::Points { every: Some(k), .. } = s {
+        out = out.into_iter().step_by(*k).collect();
+    }
     Ok(out.into_iter().unzip())
 }
 
@@ -417,6 +420,24 @@ pub(crate) mod tests {
         assert!((slope + 0.05).abs() < 1e-12, "{slope}");
         // Anchored at x = 40 on the tabulated curve, times the factor 2.
         assert!((p.y - 2.0 * (-0.05f64 * 40.0).exp()).abs() < 1e-12);
+    }
+
+    /// `every = 4` keeps the first point and every fourth after it, in x
+    /// order, with their values and error bars; `every = 1` keeps all.
+    #[test]
+    fn every_kth_point_of_a_long_series() {
+        let all = resolve("syn", &synthetic_spec(), &synthetic_tables()).unwrap().panels[1].series[0].points.clone();
+        for (k, want) in [(4usize, 6usize), (1, 21), (50, 1)] {
+            let mut spec = synthetic_spec();
+            if let SeriesSpec::Points { every, .. } = &mut spec.panels[1].series[0] {
+                *every = Some(k);
+            }
+            let kept = resolve("syn", &spec, &synthetic_tables()).unwrap().panels[1].series[0].points.clone();
+            assert_eq!(kept.len(), want, "every {k}");
+            for (j, p) in kept.iter().enumerate() {
+                assert_eq!(p, &all[j * k], "every {k}, point {j}");
+            }
+        }
     }
 
     #[test]

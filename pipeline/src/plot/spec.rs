@@ -78,6 +78,10 @@ pub enum SeriesSpec {
         marker: Option<MarkerKind>,
         filled: Option<bool>,
         in_legend: Option<bool>,
+        /// Draw every k-th point only (in x order, from the first): a curve of
+        /// hundreds of lags as a band of overlapping markers would hide the
+        /// theory behind it. The plotted table holds the points drawn.
+        every: Option<usize>,
     },
     Curve {
         quantity: String,
@@ -224,6 +228,11 @@ impl PlotSpec {
                     && !(a > 0.0 && a <= 1.0)
                 {
                     return Err(format!("{at}.alpha: {a} outside (0, 1]"));
+                }
+                if let SeriesSpec::Points { every: Some(k), .. } = s
+                    && !(1..=1000).contains(k)
+                {
+                    return Err(format!("{at}.every: {k} outside [1, 1000] (one point in every k is drawn)"));
                 }
                 if let SeriesSpec::Slope { x_span, anchor_y, anchor_quantity, anchor_factor, .. } = s {
                     if !(x_span[0] < x_span[1]) {
