@@ -42,10 +42,12 @@ pub const PAGE_PROBE: &str = r#"(async () => {
     scroll_height: root.scrollHeight,
     images: [...document.images].map(i => ({ name: i.alt || i.src.slice(0, 40), natural_width: i.naturalWidth,
       complete: i.complete })),
+    math_errors: document.getElementsByTagName('merror').length,
     math: [...document.getElementsByTagName('math')].map(m => { const r = m.getBoundingClientRect();
       return { text: m.textContent.slice(0, 60), width: r.width, height: r.height }; }),
     toc: [...document.querySelectorAll('nav.toc a')].map(a => { const h = a.getAttribute('href') || '';
-      return { href: h, resolves: h.startsWith('#') && !!document.getElementById(decodeURIComponent(h.slice(1))) }; }),
+      const t = h.startsWith('#') ? document.getElementById(decodeURIComponent(h.slice(1))) : null;
+      return { href: h, resolves: !!t, top: t ? t.getBoundingClientRect().top + window.scrollY : null }; }),
     too_wide: [...document.querySelectorAll('body *')].filter(e => e.getBoundingClientRect().right > vw + 1 && !scrolls(e))
       .slice(0, 12).map(name),
   });
@@ -58,6 +60,8 @@ pub struct Layout {
     pub scroll_width: f64,
     pub scroll_height: f64,
     pub images: Vec<Image>,
+    /// `<merror>` elements: formulas whose LaTeX did not parse.
+    pub math_errors: usize,
     pub math: Vec<Math>,
     pub toc: Vec<TocLink>,
     /// Elements that reach beyond the viewport outside any scrolling box.
@@ -82,9 +86,23 @@ pub struct Math {
 pub struct TocLink {
     pub href: String,
     pub resolves: bool,
+    /// Where its target starts on the page (px from the top).
+    pub top: Option<f64>,
 }
 
 impl Layout {
+    /// The page cut at the table of contents' targets: (name, top, height)
+    /// of each section in page order, the first starting at the top of the
+    /// page, the last ending at its bottom.
+    pub fn sections(&self) -> Vec<(String, f64, f64)> {
+        let mut starts: Vec<(String, f64)> =
+            self.toc.iter().filter_map(|t| t.top.map(|y| (t.href.trim_start_matches('#').to_string(), y))).collect();
+        starts.sort_by(|a, b| a.1.total_cmp(&b.1));
+        starts.insert(0, ("top".into(), 0.0));
+        let ends: Vec<f64> = starts.iter().skip(1).map(|s| s.1).chain([self.scroll_height]).collect();
+        starts.into_iter().zip(ends).filter(|((_, y), end)| end > y).map(|((name, y), end)| (name, y, end - y)).collect()
+    }
+
     /// Parses [`PAGE_PROBE`]'s result.
     pub fn from_json(text: &str) -> Result<Self, serde_json::Error> {
         serde_json::from_str(text)
@@ -105,6 +123,9 @@ impl Layout {
             if !(m.width > 0.0 && m.height > 0.0) {
                 out.push(format!("formula `{}` has an empty box ({} x {} px)", m.text, m.width, m.height));
             }
+        }
+        if self.math_errors > 0 {
+            out.push(format!("{} formula(s) did not parse (<merror>)", self.math_errors));
         }
         if self.toc.is_empty() {
             out.push("the table of contents has no links".into());
@@ -145,8 +166,9 @@ mod tests {
             scroll_width: 390.0,
             scroll_height: 5000.0,
             images: vec![Image { name: "Figure 1".into(), natural_width: 800.0, complete: true }],
+            math_errors: 0,
             math: vec![Math { text: "x".into(), width: 10.0, height: 12.0 }],
-            toc: vec![TocLink { href: "#s1".into(), resolves: true }],
+            toc: vec![TocLink { href: "#s1".into(), resolves: true, top: Some(1200.0) }],
             too_wide: vec![],
         }
     }
@@ -160,6 +182,9 @@ mod tests {
         let mut l = layout();
         l.math[0].height = 0.0;
         assert!(l.problems()[0].contains("empty box"));
+        let mut l = layout();
+        l.math_errors = 2;
+        assert!(l.problems()[0].contains("2 formula(s) did not parse"));
         let mut l = layout();
         l.toc[0].resolves = false;
         assert!(l.problems()[0].contains("leads to no element"));
@@ -176,8 +201,20 @@ mod tests {
     }
 
     #[test]
+    fn sections_tile_the_page() {
+        let mut l = layout();
+        l.toc.push(TocLink { href: "#s0".into(), resolves: true, top: Some(300.0) });
+        l.toc.push(TocLink { href: "#gone".into(), resolves: false, top: None });
+        let s = l.sections();
+        let names: Vec<&str> = s.iter().map(|x| x.0.as_str()).collect();
+        assert_eq!(names, ["top", "s0", "s1"]);
+        assert_eq!(s.iter().map(|x| x.2).sum::<f64>(), l.scroll_height);
+        assert_eq!((s[2].1, s[2].2), (1200.0, 3800.0));
+    }
+
+    #[test]
     fn the_probe_result_parses() {
-        let text = r##"{"viewport_width":390,"scroll_width":390,"scroll_height":100,"images":[],"math":[],
+        let text = r##"{"viewport_width":390,"scroll_width":390,"scroll_height":100,"images":[],"math_errors":0,"math":[],
             "toc":[{"href":"#a","resolves":true}],"too_wide":[]}"##;
         assert_eq!(Layout::from_json(text).unwrap().toc.len(), 1);
     }

@@ -40,6 +40,9 @@ enum Command {
         /// Where the screenshots go.
         #[arg(long)]
         out: PathBuf,
+        /// Also one screenshot per section (screenshot-<width>-<nn>-<section>.png), to look at.
+        #[arg(long)]
+        sections: bool,
     },
     /// Print the page to a PDF.
     Pdf { page: PathBuf, out: PathBuf },
@@ -118,7 +121,20 @@ fn probe(tab: &Tab) -> Result<Layout> {
     Layout::from_json(text).context("the page probe's result")
 }
 
-fn check(chrome: Option<&Path>, page: &Path, out: &Path) -> Result<()> {
+/// A PNG of the page region from `y`, `height` px tall, the viewport's width.
+fn capture(tab: &Tab, width: f64, y: f64, height: f64) -> Result<Vec<u8>> {
+    let shot = tab.call_method(Page::CaptureScreenshot {
+        format: Some(Page::CaptureScreenshotFormatOption::Png),
+        quality: None,
+        clip: Some(Page::Viewport { x: 0.0, y, width, height, scale: 1.0 }),
+        from_surface: Some(true),
+        capture_beyond_viewport: Some(true),
+        optimize_for_speed: None,
+    })?;
+    base64::prelude::BASE64_STANDARD.decode(&shot.data).context("the screenshot is not base64")
+}
+
+fn check(chrome: Option<&Path>, page: &Path, out: &Path, sections: bool) -> Result<()> {
     let start = Instant::now();
     let url = file_url(page)?;
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create", out.display()))?;
@@ -130,15 +146,14 @@ fn check(chrome: Option<&Path>, page: &Path, out: &Path) -> Result<()> {
         set_viewport(&tab, v)?;
         tab.navigate_to(&url)?.wait_until_navigated()?;
         let layout = probe(&tab)?;
-        let shot = tab.call_method(Page::CaptureScreenshot {
-            format: Some(Page::CaptureScreenshotFormatOption::Png),
-            quality: None,
-            clip: Some(Page::Viewport { x: 0.0, y: 0.0, width: layout.viewport_width, height: layout.scroll_height, scale: 1.0 }),
-            from_surface: Some(true),
-            capture_beyond_viewport: Some(true),
-            optimize_for_speed: None,
-        })?;
-        let png = base64::prelude::BASE64_STANDARD.decode(&shot.data).context("the screenshot is not base64")?;
+        let png = capture(&tab, layout.viewport_width, 0.0, layout.scroll_height)?;
+        if sections {
+            for (k, (name, y, h)) in layout.sections().into_iter().enumerate() {
+                let png = capture(&tab, layout.viewport_width, y, h)?;
+                let slug: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '-' }).collect();
+                write_atomic(&out.join(format!("screenshot-{}-{k:02}-{}.png", v.name, slug.trim_matches('-'))), &png)?;
+            }
+        }
         let path = out.join(format!("screenshot-{}.png", v.name));
         write_atomic(&path, &png)?;
         let mut problems = layout.problems();
@@ -236,7 +251,7 @@ fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let chrome = cli.chrome.as_deref();
     let result = match &cli.command {
-        Command::Check { page, out } => check(chrome, page, out),
+        Command::Check { page, out, sections } => check(chrome, page, out, *sections),
         Command::Pdf { page, out } => pdf(chrome, page, out),
         Command::PdfCheck { pdf } => pdf_check(pdf),
     };

@@ -30,11 +30,13 @@ pub fn warning_box(items: &[String]) -> String {
 /// diagnosis tables), so that the page itself never does.
 pub fn page(title: &str, toc: &[(String, String)], body: &str, warnings: &str) -> String {
     let body = body.replace("<table", "<div class=\"scroll\"><table").replace("</table>", "</table></div>");
+    // the math stylesheet and fonts (about 0.7 MB) only where there is math
+    let math_css = if body.contains("<math") { super::math::stylesheet() } else { String::new() };
     let toc_items: String = toc.iter().map(|(id, t)| format!("<li><a href=\"#{}\">{}</a></li>", attr(id), text(t))).collect();
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
-         <title>{}</title>\n<style>\n{CSS}</style>\n</head>\n<body>\n<main>\n{warnings}\n\
+         <title>{}</title>\n<style>\n{CSS}{math_css}</style>\n</head>\n<body>\n<main>\n{warnings}\n\
          <nav class=\"toc\"><h2 class=\"toc-title\">Contents</h2><ol>{toc_items}</ol></nav>\n{body}\n</main>\n</body>\n</html>\n",
         text(title)
     )
@@ -93,6 +95,11 @@ ul.conclusions li { margin: 0.3rem 0; } p.reading { font-size: 0.95rem; }
 blockquote { margin: 0.6rem 1.5rem; color: #333; font-size: 0.95rem; }
 .scroll { overflow-x: auto; margin: 0.8rem 0; }
 p code, li code, .erratum code { overflow-wrap: anywhere; }
+/* a formula is not broken across lines: on a phone one wider than the column scrolls in its own box */
+math[display="block"] { max-width: 100%; overflow-x: auto; }
+@media (max-width: 600px) {
+  math:not([display="block"]) { display: inline-block; max-width: 100%; overflow-x: auto; overflow-y: hidden;
+    vertical-align: middle; } }
 .scroll > table { margin: 0 auto; }
 @media (max-width: 600px) {
   html { font-size: 15px; } main { padding: 1.2rem 0.8rem 3rem; } nav.toc ol { columns: 1; }

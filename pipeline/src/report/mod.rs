@@ -18,6 +18,7 @@ pub mod compare;
 pub mod decomposition;
 pub mod directive;
 pub mod html;
+pub mod math;
 pub mod names;
 pub mod numbers;
 pub mod provenance;

@@ -1124,7 +1124,15 @@ pub fn markdown(md: &str, with_ids: bool) -> (String, Option<String>, Vec<(Strin
     opts.insert(MdOptions::ENABLE_FOOTNOTES);
     opts.insert(MdOptions::ENABLE_STRIKETHROUGH);
     opts.insert(MdOptions::ENABLE_HEADING_ATTRIBUTES);
-    let events: Vec<Event> = Parser::new_ext(md, opts).collect();
+    opts.insert(MdOptions::ENABLE_MATH);
+    // $...$ and $$...$$ become MathML (report::math)
+    let events: Vec<Event> = Parser::new_ext(md, opts)
+        .map(|e| match e {
+            Event::InlineMath(t) => Event::InlineHtml(CowStr::from(super::math::mathml(&t, false))),
+            Event::DisplayMath(t) => Event::InlineHtml(CowStr::from(super::math::mathml(&t, true))),
+            e => e,
+        })
+        .collect();
     let mut out: Vec<Event> = Vec::with_capacity(events.len());
     let (mut h1, mut toc) = (None, Vec::new());
     let mut used: Vec<String> = Vec::new();
@@ -1198,6 +1206,7 @@ pub fn render(opts: &Options) -> Result<Page, ReportError> {
     let pieces = directive::parse(&src).map_err(|e| tmpl(format!("{}: {e}", opts.src.display())))?;
     let mut ctx = Ctx::load(opts)?;
     let mut md = String::new();
+    let mut outputs: Vec<String> = Vec::new();
     for p in pieces {
         match p {
             Piece::Text(t) => md.push_str(&t),
@@ -1229,7 +1238,15 @@ pub fn render(opts: &Options) -> Result<Page, ReportError> {
                     }
                     e => e,
                 })?;
-                md.push_str(&h);
+                // A placeholder goes through the Markdown parser instead of the HTML, whose text
+                // (numbers, MathML with its LaTeX annotation) Markdown would otherwise read as
+                // emphasis, strike-through or math; the HTML replaces it afterwards.
+                let core = h.trim();
+                let at = h.find(core).unwrap_or(0);
+                md.push_str(&h[..at]);
+                md.push_str(&placeholder(outputs.len()));
+                md.push_str(&h[at + core.len()..]);
+                outputs.push(core.to_string());
             }
         }
     }
@@ -1238,10 +1255,20 @@ pub fn render(opts: &Options) -> Result<Page, ReportError> {
     if !ctx.missing.is_empty() && !opts.allow_missing {
         return Err(ReportError::Missing(ctx.missing.clone()));
     }
-    let (body, h1, toc) = markdown(&md, true);
+    let (mut body, h1, toc) = markdown(&md, true);
+    for (k, h) in outputs.iter().enumerate().rev() {
+        let token = placeholder(k);
+        body = body.replace(&format!("<p>{token}</p>"), h).replace(&token, h);
+    }
     let title = h1.unwrap_or_else(|| "Reproduction report".into());
     let html = html::page(&title, &toc, &body, &html::warning_box(&ctx.missing));
     Ok(Page { html, title, sections: toc.into_iter().map(|t| t.1).collect(), missing: ctx.missing })
+}
+
+/// The stand-in for directive k's HTML while the page's Markdown is parsed: private-use
+/// characters, which Markdown leaves alone and no template contains.
+fn placeholder(k: usize) -> String {
+    format!("\u{E000}{k}\u{E001}")
 }
 
 /// "EDMD v2, DSMC v2": the versions in every run key of the report.

@@ -1,0 +1,83 @@
+//! LaTeX mathematics in the report's Markdown (`$...$` inline, `$$...$$` display)
+//! typeset as MathML Core by `pulldown-latex`, and the stylesheet and fonts it
+//! needs, embedded in the page (`assets/`, see its README).
+
+use super::base64;
+use pulldown_latex::config::DisplayMode;
+use pulldown_latex::{Parser, RenderConfig, Storage, push_mathml};
+
+/// The MathML of one formula, with its LaTeX source as an annotation. A
+/// formula that does not parse is rendered as an `<merror>` naming the
+/// problem, which [`errors`] finds and the tests and the browser check fail on.
+pub fn mathml(latex: &str, display: bool) -> String {
+    let storage = Storage::new();
+    let parser = Parser::new(latex, &storage);
+    let config = RenderConfig {
+        display_mode: if display { DisplayMode::Block } else { DisplayMode::Inline },
+        annotation: Some(latex),
+        ..RenderConfig::default()
+    };
+    let mut out = String::new();
+    if let Err(e) = push_mathml(&mut out, parser, config) {
+        // writing to a String cannot fail; keep the source visible if it ever does
+        return format!("<merror><mtext>{}: {e}</mtext></merror>", super::html::text(latex));
+    }
+    out
+}
+
+/// The `<merror>` elements of some HTML: formulas that did not parse.
+pub fn errors(html: &str) -> usize {
+    html.matches("<merror").count()
+}
+
+/// `pulldown-latex`'s stylesheet with its fonts as `data:` URIs.
+pub fn stylesheet() -> String {
+    let fonts: [(&str, &[u8]); 4] = [
+        ("font/latinmodern-math.woff2", include_bytes!("assets/latinmodern-math.woff2")),
+        ("font/lmroman12-regular.woff2", include_bytes!("assets/lmroman12-regular.woff2")),
+        ("font/lmroman12-italic.woff2", include_bytes!("assets/lmroman12-italic.woff2")),
+        ("font/lmroman12-bold.woff2", include_bytes!("assets/lmroman12-bold.woff2")),
+    ];
+    let mut css = include_str!("assets/pulldown-latex.css").to_string();
+    for (path, bytes) in fonts {
+        css = css.replace(&format!("url('{path}')"), &format!("url('data:font/woff2;base64,{}')", base64::encode(bytes)));
+    }
+    css
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_formula_becomes_mathml_with_its_source() {
+        let m = mathml(r"B_{22}(0) = 1 + \frac{43}{32}\varepsilon^2", false);
+        assert!(m.starts_with("<math") && m.contains("<mfrac>") && m.contains("<msub>"), "{m}");
+        assert!(m.contains(r"\frac{43}{32}"), "the LaTeX source is kept as an annotation: {m}");
+        assert_eq!(errors(&m), 0);
+        assert!(mathml("x", true).contains("display=\"block\""));
+    }
+
+    #[test]
+    fn a_formula_that_does_not_parse_is_an_merror() {
+        assert_eq!(errors(&mathml(r"\frac{1}", false)), 1);
+        assert_eq!(errors(&mathml(r"\nosuchcommand x", false)), 1);
+    }
+
+    /// Every font the stylesheet names is embedded: no relative URL is left.
+    #[test]
+    fn the_stylesheet_embeds_every_font() {
+        let css = stylesheet();
+        assert!(!css.contains("url('font/"), "a font left as a file reference");
+        assert_eq!(css.matches("data:font/woff2;base64,").count(), 4);
+    }
+
+    /// Every formula of paper/errata.md parses.
+    #[test]
+    fn errata_math_parses() {
+        let md = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../paper/errata.md")).unwrap();
+        let (html, _, _) = super::super::render::markdown(&md, false);
+        let bad: Vec<&str> = html.split("<merror").skip(1).map(|s| &s[..s.len().min(200)]).collect();
+        assert!(bad.is_empty(), "{} formula(s) of errata.md do not parse: {bad:#?}", bad.len());
+    }
+}
