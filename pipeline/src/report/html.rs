@@ -33,14 +33,22 @@ pub fn page(title: &str, toc: &[(String, String)], body: &str, warnings: &str) -
     // the math stylesheet and fonts (about 0.7 MB) only where there is math
     let math_css = if body.contains("<math") { super::math::stylesheet() } else { String::new() };
     let toc_items: String = toc.iter().map(|(id, t)| format!("<li><a href=\"#{}\">{}</a></li>", attr(id), text(t))).collect();
+    let nav = format!("<nav class=\"toc\"><h2 class=\"toc-title\">Contents</h2><ol>{toc_items}</ol></nav>\n");
+    // the contents go where the template marks them (after the title and abstract), else first
+    let body = match body.find(CONTENTS_MARK) {
+        Some(at) => format!("{}{nav}{}", &body[..at], &body[at + CONTENTS_MARK.len()..]),
+        None => format!("{nav}{body}"),
+    };
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
-         <title>{}</title>\n<style>\n{CSS}{math_css}</style>\n</head>\n<body>\n<main>\n{warnings}\n\
-         <nav class=\"toc\"><h2 class=\"toc-title\">Contents</h2><ol>{toc_items}</ol></nav>\n{body}\n</main>\n</body>\n</html>\n",
+         <title>{}</title>\n<style>\n{CSS}{math_css}</style>\n</head>\n<body>\n<main>\n{warnings}\n{body}\n</main>\n</body>\n</html>\n",
         text(title)
     )
 }
+
+/// Where a template wants the table of contents (an HTML comment of its own).
+pub const CONTENTS_MARK: &str = "<!-- contents -->";
 
 pub const CSS: &str = r#"
 :root { --ink: #1a1a1a; --muted: #5a5a5a; --rule: #1a1a1a; --light: #e6e6e6;
@@ -103,7 +111,9 @@ math[display="block"] { max-width: 100%; overflow-x: auto; }
 .scroll > table { margin: 0 auto; }
 @media (max-width: 600px) {
   html { font-size: 15px; } main { padding: 1.2rem 0.8rem 3rem; } nav.toc ol { columns: 1; }
-  .abstract { margin: 1rem 0; } blockquote { margin: 0.6rem 0.6rem; } }
+  .abstract { margin: 1rem 0; } blockquote { margin: 0.6rem 0.6rem; }
+  p, li, figcaption { text-align: left; hyphens: auto; }
+  .scroll caption { position: sticky; left: 0; max-width: calc(100vw - 1.6rem); text-align: left; } }
 @page { size: A4; margin: 15mm 12mm 16mm; }
 @media print {
   html { font-size: 9.5pt; } main { max-width: none; padding: 0; } a { color: inherit; }
