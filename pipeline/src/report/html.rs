@@ -109,11 +109,13 @@ math[display="block"] { max-width: 100%; overflow-x: auto; }
   math:not([display="block"]) { display: inline-block; max-width: 100%; overflow-x: auto; overflow-y: hidden;
     vertical-align: middle; } }
 .scroll > table { margin: 0 auto; }
+/* the caption of a table wider than the column stays in view and wraps at the column's width */
+.scroll caption { position: sticky; left: 0; max-width: min(46rem, calc(100vw - 1.6rem)); text-align: left; }
 @media (max-width: 600px) {
   html { font-size: 15px; } main { padding: 1.2rem 0.8rem 3rem; } nav.toc ol { columns: 1; }
   .abstract { margin: 1rem 0; } blockquote { margin: 0.6rem 0.6rem; }
   p, li, figcaption { text-align: left; hyphens: auto; }
-  .scroll caption { position: sticky; left: 0; max-width: calc(100vw - 1.6rem); text-align: left; } }
+ }
 @page { size: A4; margin: 15mm 12mm 16mm; }
 @media print {
   html { font-size: 9.5pt; } main { max-width: none; padding: 0; } a { color: inherit; }
