@@ -140,7 +140,7 @@ MUTANTS_VERSION := 27.1.0
 # main build's lock, and a crate's tests build only its dependencies (no polars)
 MUTANTS_TARGET_DIR ?= $(HOME)/.cache/usf-repro/mutants-target
 MUTANTS_FILES ?= theory/src/**/*.rs stats/src/**/*.rs sim/src/edmd/collision.rs sim/src/edmd/geometry.rs \
-    sim/src/observables.rs sim/src/dsmc/*.rs
+    sim/src/observables.rs sim/src/params.rs sim/src/dsmc/*.rs
 mutants:
 	@test -x $(TOOLS)/bin/cargo-mutants || $(CARGO) install --locked cargo-mutants --version $(MUTANTS_VERSION) --root $(TOOLS)
 	PATH="$(TOOLS)/bin:$$PATH" CARGO_TARGET_DIR=$(MUTANTS_TARGET_DIR) \

@@ -26,9 +26,14 @@ pub const VIEWPORTS: [Viewport; 2] = [
 ];
 
 /// JavaScript run in the page once it has loaded: waits for every image to
-/// decode, then returns (as a JSON string) what [`Layout`] holds.
+/// decode and the web fonts to load, then returns (as a JSON string) what
+/// [`Layout`] holds.
 pub const PAGE_PROBE: &str = r#"(async () => {
   await Promise.all([...document.images].map(i => i.decode().catch(() => {})));
+  await document.fonts.ready;
+  const maths = document.getElementsByTagName('math');
+  const target = h => { try { return document.getElementById(decodeURIComponent(h.slice(1))); }
+    catch (e) { return document.getElementById(h.slice(1)); } };
   const root = document.documentElement;
   const vw = root.clientWidth;
   const name = e => e.tagName.toLowerCase() + (e.id ? '#' + e.id : '') +
@@ -43,10 +48,12 @@ pub const PAGE_PROBE: &str = r#"(async () => {
     images: [...document.images].map(i => ({ name: i.alt || i.src.slice(0, 40), natural_width: i.naturalWidth,
       complete: i.complete })),
     math_errors: document.getElementsByTagName('merror').length,
+    math_font: maths.length === 0 ||
+      (getComputedStyle(maths[0]).fontFamily.includes('Latin Modern Math') && document.fonts.check('16px "Latin Modern Math"')),
     math: [...document.getElementsByTagName('math')].map(m => { const r = m.getBoundingClientRect();
       return { text: m.textContent.slice(0, 60), width: r.width, height: r.height }; }),
     toc: [...document.querySelectorAll('nav.toc a')].map(a => { const h = a.getAttribute('href') || '';
-      const t = h.startsWith('#') ? document.getElementById(decodeURIComponent(h.slice(1))) : null;
+      const t = h.startsWith('#') ? target(h) : null;
       return { href: h, resolves: !!t, top: t ? t.getBoundingClientRect().top + window.scrollY : null }; }),
     too_wide: [...document.querySelectorAll('body *')].filter(e => e.getBoundingClientRect().right > vw + 1 && !scrolls(e))
       .slice(0, 12).map(name),
@@ -62,6 +69,8 @@ pub struct Layout {
     pub images: Vec<Image>,
     /// `<merror>` elements: formulas whose LaTeX did not parse.
     pub math_errors: usize,
+    /// The formulas are set in the embedded math font (true when there are none).
+    pub math_font: bool,
     pub math: Vec<Math>,
     pub toc: Vec<TocLink>,
     /// Elements that reach beyond the viewport outside any scrolling box.
@@ -127,6 +136,9 @@ impl Layout {
         if self.math_errors > 0 {
             out.push(format!("{} formula(s) did not parse (<merror>)", self.math_errors));
         }
+        if !self.math_font {
+            out.push("the formulas are not set in Latin Modern Math (the embedded math font did not apply)".into());
+        }
         if self.toc.is_empty() {
             out.push("the table of contents has no links".into());
         }
@@ -145,11 +157,17 @@ impl Layout {
     }
 }
 
-/// True when an 8-bit RGB(A) rendering of a page has nothing on it: every
-/// pixel within `tolerance` of white.
-pub fn blank_page(image: &image::RgbImage, tolerance: u8) -> bool {
-    image.pixels().all(|p| p.0.iter().all(|&c| c >= 255 - tolerance))
+/// True when an 8-bit RGB rendering of a page has nothing on it above its
+/// bottom `footer` fraction (where the page number is printed): every pixel
+/// there within `tolerance` of white.
+pub fn blank_page(image: &image::RgbImage, tolerance: u8, footer: f64) -> bool {
+    let rows = ((1.0 - footer) * image.height() as f64).floor() as u32;
+    image.enumerate_pixels().filter(|(_, y, _)| *y < rows).all(|(_, _, p)| p.0.iter().all(|&c| c >= 255 - tolerance))
 }
+
+/// The bottom margin of the printed page (16 mm of A4's 297 mm, `@page` in the
+/// report's stylesheet), where the page number goes.
+pub const FOOTER_FRACTION: f64 = 16.0 / 297.0;
 
 /// The page count in `pdfinfo`'s output (`Pages:          12`).
 pub fn pdfinfo_pages(text: &str) -> Option<usize> {
@@ -167,6 +185,7 @@ mod tests {
             scroll_height: 5000.0,
             images: vec![Image { name: "Figure 1".into(), natural_width: 800.0, complete: true }],
             math_errors: 0,
+            math_font: true,
             math: vec![Math { text: "x".into(), width: 10.0, height: 12.0 }],
             toc: vec![TocLink { href: "#s1".into(), resolves: true, top: Some(1200.0) }],
             too_wide: vec![],
@@ -185,6 +204,9 @@ mod tests {
         let mut l = layout();
         l.math_errors = 2;
         assert!(l.problems()[0].contains("2 formula(s) did not parse"));
+        let mut l = layout();
+        l.math_font = false;
+        assert!(l.problems()[0].contains("Latin Modern Math"));
         let mut l = layout();
         l.toc[0].resolves = false;
         assert!(l.problems()[0].contains("leads to no element"));
@@ -214,19 +236,23 @@ mod tests {
 
     #[test]
     fn the_probe_result_parses() {
-        let text = r##"{"viewport_width":390,"scroll_width":390,"scroll_height":100,"images":[],"math_errors":0,"math":[],
+        let text = r##"{"viewport_width":390,"scroll_width":390,"scroll_height":100,"images":[],"math_errors":0,"math_font":true,"math":[],
             "toc":[{"href":"#a","resolves":true}],"too_wide":[]}"##;
         assert_eq!(Layout::from_json(text).unwrap().toc.len(), 1);
     }
 
     #[test]
     fn blank_and_inked_pages() {
-        let mut img = image::RgbImage::from_pixel(20, 30, image::Rgb([255, 255, 255]));
-        assert!(blank_page(&img, 4));
+        let mut img = image::RgbImage::from_pixel(20, 100, image::Rgb([255, 255, 255]));
+        assert!(blank_page(&img, 4, FOOTER_FRACTION));
+        // a page number alone in the footer leaves the page blank
+        img.put_pixel(10, 98, image::Rgb([85, 85, 85]));
+        assert!(blank_page(&img, 4, FOOTER_FRACTION), "only the footer is inked");
+        assert!(!blank_page(&img, 4, 0.0), "with no footer band the number counts");
         img.put_pixel(3, 4, image::Rgb([252, 255, 255]));
-        assert!(blank_page(&img, 4), "within the tolerance");
+        assert!(blank_page(&img, 4, FOOTER_FRACTION), "within the tolerance");
         img.put_pixel(3, 5, image::Rgb([0, 0, 0]));
-        assert!(!blank_page(&img, 4));
+        assert!(!blank_page(&img, 4, FOOTER_FRACTION));
     }
 
     #[test]

@@ -12,7 +12,7 @@
 
 use anyhow::{Context, Result, bail};
 use base64::Engine;
-use browser::{Layout, PAGE_PROBE, VIEWPORTS, Viewport, blank_page, pdfinfo_pages};
+use browser::{FOOTER_FRACTION, Layout, PAGE_PROBE, VIEWPORTS, Viewport, blank_page, pdfinfo_pages};
 use clap::{Parser, Subcommand};
 use headless_chrome::protocol::cdp::types::Event;
 use headless_chrome::protocol::cdp::{Emulation, Page};
@@ -65,7 +65,10 @@ fn launch(chrome: Option<&Path>) -> Result<Browser> {
 
 fn file_url(page: &Path) -> Result<String> {
     let abs = page.canonicalize().with_context(|| format!("{}: no such page", page.display()))?;
-    Ok(format!("file://{}", abs.display()))
+    let path = abs.to_str().with_context(|| format!("{}: the path is not UTF-8", page.display()))?;
+    // the characters a file path may hold that a URL reads otherwise
+    let escaped = path.replace('%', "%25").replace('#', "%23").replace('?', "%3F").replace(' ', "%20");
+    Ok(format!("file://{escaped}"))
 }
 
 /// Console errors, uncaught exceptions and error log entries of a tab, as they arrive.
@@ -223,12 +226,14 @@ fn pdf_check(pdf: &Path) -> Result<()> {
     }
     let mut rendered: Vec<PathBuf> = std::fs::read_dir(&dir)?.filter_map(|e| e.ok().map(|e| e.path())).collect();
     rendered.sort();
-    let blank: Vec<usize> = rendered
-        .iter()
-        .enumerate()
-        .filter_map(|(k, p)| image::open(p).ok().map(|img| (k + 1, blank_page(&img.to_rgb8(), 4))))
-        .filter_map(|(k, b)| b.then_some(k))
-        .collect();
+    let mut blank = Vec::new();
+    for (k, p) in rendered.iter().enumerate() {
+        let img =
+            image::open(p).with_context(|| format!("{}: pdftoppm's page {} is not a readable PNG", pdf.display(), k + 1))?;
+        if blank_page(&img.to_rgb8(), 4, FOOTER_FRACTION) {
+            blank.push(k + 1);
+        }
+    }
     let _ = std::fs::remove_dir_all(&dir);
     println!("{}: {pages} pages, {} rendered, blank: {blank:?}", pdf.display(), rendered.len());
     if rendered.len() != pages || pages == 0 {

@@ -44,6 +44,8 @@
 //! color    = "blue"                       # optional overrides of the palette (see [`palette`]):
 //! marker   = "circle"                     #   color: a palette name or "#rrggbb"
 //! filled   = true                         #   marker: circle|square|triangle|diamond
+//! every    = 10                           # optional: draw the first point and every 10th after it
+//!                                         # (a long curve of lags); the plotted CSV holds those
 //!
 //! [[plot.panel.series]]
 //! kind     = "curve"                      # a theory curve, from data/theory

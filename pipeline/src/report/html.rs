@@ -8,7 +8,8 @@ pub fn attr(s: &str) -> String {
     text(s).replace('"', "&quot;")
 }
 
-/// Removes blank lines, so that a block of generated HTML stays one CommonMark HTML block.
+/// A block of generated HTML, on lines of its own (blank lines removed), set apart by blank
+/// lines so that the directive it replaces is a paragraph of its own.
 pub fn block(s: &str) -> String {
     let body: Vec<&str> = s.lines().filter(|l| !l.trim().is_empty()).collect();
     format!("\n\n{}\n\n", body.join("\n"))
@@ -31,7 +32,10 @@ pub fn warning_box(items: &[String]) -> String {
 pub fn page(title: &str, toc: &[(String, String)], body: &str, warnings: &str) -> String {
     let body = body.replace("<table", "<div class=\"scroll\"><table").replace("</table>", "</table></div>");
     // the math stylesheet and fonts (about 0.7 MB) only where there is math
-    let math_css = if body.contains("<math") { super::math::stylesheet() } else { String::new() };
+    // (a style element of its own: the stylesheet starts with @namespace, which CSS accepts only
+    // before every rule of a sheet)
+    let math_css =
+        if body.contains("<math") { format!("<style>\n{}</style>\n", super::math::stylesheet()) } else { String::new() };
     let toc_items: String = toc.iter().map(|(id, t)| format!("<li><a href=\"#{}\">{}</a></li>", attr(id), text(t))).collect();
     let nav = format!("<nav class=\"toc\"><h2 class=\"toc-title\">Contents</h2><ol>{toc_items}</ol></nav>\n");
     // the contents go where the template marks them (after the title and abstract), else first
@@ -42,7 +46,7 @@ pub fn page(title: &str, toc: &[(String, String)], body: &str, warnings: &str) -
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
-         <title>{}</title>\n<style>\n{CSS}{math_css}</style>\n</head>\n<body>\n<main>\n{warnings}\n{body}\n</main>\n</body>\n</html>\n",
+         <title>{}</title>\n<style>\n{CSS}</style>\n{math_css}\n</head>\n<body>\n<main>\n{warnings}\n{body}\n</main>\n</body>\n</html>\n",
         text(title)
     )
 }

@@ -6,15 +6,18 @@ use super::base64;
 use pulldown_latex::config::DisplayMode;
 use pulldown_latex::{Parser, RenderConfig, Storage, push_mathml};
 
-/// The MathML of one formula, with its LaTeX source as an annotation. A
-/// formula that does not parse is rendered as an `<merror>` naming the
-/// problem, which [`errors`] finds and the tests and the browser check fail on.
+/// The MathML of one formula, with its LaTeX source (escaped) as an
+/// annotation. A formula that does not parse is rendered as an `<merror>`
+/// naming the problem, which [`errors`] finds: `render` then fails, naming the
+/// formula, and the browser check fails too.
 pub fn mathml(latex: &str, display: bool) -> String {
     let storage = Storage::new();
     let parser = Parser::new(latex, &storage);
+    // pulldown-latex writes the annotation as it is given
+    let source = super::html::text(latex);
     let config = RenderConfig {
         display_mode: if display { DisplayMode::Block } else { DisplayMode::Inline },
-        annotation: Some(latex),
+        annotation: Some(&source),
         ..RenderConfig::default()
     };
     let mut out = String::new();
@@ -28,6 +31,18 @@ pub fn mathml(latex: &str, display: bool) -> String {
 /// The `<merror>` elements of some HTML: formulas that did not parse.
 pub fn errors(html: &str) -> usize {
     html.matches("<merror").count()
+}
+
+/// The LaTeX sources (annotations) of the formulas of some HTML that did not parse.
+pub fn failed_sources(html: &str) -> Vec<String> {
+    html.split("<math")
+        .skip(1)
+        .filter(|m| m.split("</math>").next().is_some_and(|m| m.contains("<merror")))
+        .filter_map(|m| {
+            let a = m.split("<annotation encoding=\"application/x-tex\">").nth(1)?;
+            Some(a.split("</annotation>").next()?.to_string())
+        })
+        .collect()
 }
 
 /// `pulldown-latex`'s stylesheet with its fonts as `data:` URIs.
@@ -61,7 +76,16 @@ mod tests {
     #[test]
     fn a_formula_that_does_not_parse_is_an_merror() {
         assert_eq!(errors(&mathml(r"\frac{1}", false)), 1);
-        assert_eq!(errors(&mathml(r"\nosuchcommand x", false)), 1);
+        let bad = mathml(r"\nosuchcommand x", false);
+        assert_eq!(errors(&bad), 1);
+        assert_eq!(failed_sources(&format!("a {} b {}", mathml("x", false), bad)), [r"\nosuchcommand x"]);
+    }
+
+    /// The source kept as annotation is escaped: `s<t` cannot open a tag.
+    #[test]
+    fn the_annotation_is_escaped() {
+        let m = mathml("s<t", false);
+        assert!(m.contains("s&lt;t") && !m.contains("s<t"), "{m}");
     }
 
     /// Every font the stylesheet names is embedded: no relative URL is left.

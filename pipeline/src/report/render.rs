@@ -1203,10 +1203,14 @@ pub struct Page {
 
 pub fn render(opts: &Options) -> Result<Page, ReportError> {
     let src = std::fs::read_to_string(&opts.src).map_err(|e| ReportError::Io { path: opts.src.clone(), source: e })?;
+    if src.contains(['\u{E000}', '\u{E001}']) {
+        return Err(tmpl(format!("{}: holds U+E000 or U+E001, which the renderer reserves", opts.src.display())));
+    }
     let pieces = directive::parse(&src).map_err(|e| tmpl(format!("{}: {e}", opts.src.display())))?;
     let mut ctx = Ctx::load(opts)?;
     let mut md = String::new();
-    let mut outputs: Vec<String> = Vec::new();
+    // each directive's HTML, and whether it is a block (html::block: a paragraph of its own)
+    let mut outputs: Vec<(String, bool)> = Vec::new();
     for p in pieces {
         match p {
             Piece::Text(t) => md.push_str(&t),
@@ -1246,7 +1250,7 @@ pub fn render(opts: &Options) -> Result<Page, ReportError> {
                 md.push_str(&h[..at]);
                 md.push_str(&placeholder(outputs.len()));
                 md.push_str(&h[at + core.len()..]);
-                outputs.push(core.to_string());
+                outputs.push((core.to_string(), h.starts_with("\n\n")));
             }
         }
     }
@@ -1256,9 +1260,25 @@ pub fn render(opts: &Options) -> Result<Page, ReportError> {
         return Err(ReportError::Missing(ctx.missing.clone()));
     }
     let (mut body, h1, toc) = markdown(&md, true);
-    for (k, h) in outputs.iter().enumerate().rev() {
+    if toc.iter().any(|t| t.1.contains('\u{E000}')) || h1.as_deref().is_some_and(|t| t.contains('\u{E000}')) {
+        return Err(tmpl(format!("{}: a directive in a heading is not supported", opts.src.display())));
+    }
+    for (k, (h, is_block)) in outputs.iter().enumerate().rev() {
         let token = placeholder(k);
-        body = body.replace(&format!("<p>{token}</p>"), h).replace(&token, h);
+        if *is_block {
+            body = body.replace(&format!("<p>{token}</p>"), h);
+        }
+        body = body.replace(&token, h);
+    }
+    if body.contains('\u{E000}') {
+        return Err(tmpl(format!(
+            "{}: a directive's output was lost (a directive inside a link or an attribute?)",
+            opts.src.display()
+        )));
+    }
+    let failed = super::math::failed_sources(&body);
+    if !failed.is_empty() {
+        return Err(tmpl(format!("{}: formula(s) that do not parse: {}", opts.src.display(), failed.join("; "))));
     }
     let title = h1.unwrap_or_else(|| "Reproduction report".into());
     let html = html::page(&title, &toc, &body, &html::warning_box(&ctx.missing));

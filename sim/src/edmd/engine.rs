@@ -3,10 +3,10 @@
 //! per-disk collision counters, and periodic rebuilds that remap the strain
 //! (Lees-Edwards, the paper's Section VI) and rebase the clock.
 //!
-//! Per collision (N = 2000, n = 0.02) the loop processes about 9 cell
-//! crossings, each testing the disks of the three newly adjacent cells and
-//! recomputing one exit time, and two full 3x3 predictions; once per unit
-//! strain it re-predicts every disk (`predict_all`). Nothing is allocated in
+//! A collision re-predicts both disks over their 3x3 blocks; a cell
+//! crossing, the more frequent event in a dilute gas, tests only the disks of
+//! the three newly adjacent cells and recomputes one exit time; once per unit
+//! strain every disk is re-predicted (`predict_all`). Nothing is allocated in
 //! the event loop.
 //!
 //! The loop is bound by memory latency and mispredicted branches, not by

@@ -6,8 +6,8 @@
 //! cells and queue slots their events will touch, can be fetched while the
 //! current event is processed. Every hint is only a hint
 //! ([`crate::memory_hint::prefetch_line`]): the trajectory is the same bit
-//! for bit under any policy. Measurements of each hint are in
-//! `bench/results/2026-12-15-vm-engine-tuning/`.
+//! for bit under any policy. What each hint is worth is measured in
+//! `bench/results/`.
 
 use super::tuning::TUNING;
 
