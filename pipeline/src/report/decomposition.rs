@@ -72,7 +72,7 @@ pub(super) fn decomposition_directive(ctx: &mut Ctx, d: &Directive) -> Result<St
             };
             rows += &format!(
                 "<tr><th class=\"l\">{}</th><td class=\"l\">{}</td>{}{}{}</tr>",
-                text(&names::quantity(b)),
+                names::quantity_html(b),
                 super::render::key_span("alpha", a, 2),
                 gap_cells(fb.0, &route, fb.1, fb.2),
                 gap_cells(fm.0, &route, fm.1, fm.2),

@@ -38,6 +38,51 @@ pub fn quantity(q: &str) -> String {
     format!("{name}{bgk}")
 }
 
+/// [`quantity`] in LaTeX (`B22_s_norm` -> `B_{22}(s)/B_{22}(0)`), without the " (BGK)" suffix;
+/// None for a name that is not a formula.
+pub fn quantity_latex(q: &str) -> Option<String> {
+    let base = q.strip_suffix("_bgk").unwrap_or(q);
+    let b = |ij: &str| (ij.len() == 2 && ij.chars().all(|c| c.is_ascii_digit())).then(|| format!("B_{{{ij}}}"));
+    if let Some(ij) = base.strip_prefix('B').and_then(|r| r.strip_suffix("_s_norm")) {
+        return b(ij).map(|b| format!("{b}(s)/{b}(0)"));
+    }
+    if let Some(ij) = base.strip_prefix('B').and_then(|r| r.strip_suffix("_s")) {
+        return b(ij).map(|b| format!("{b}(s)"));
+    }
+    if let Some(ij) = base.strip_prefix('B').and_then(|r| r.strip_suffix("_0")) {
+        return b(ij).map(|b| format!("{b}(0)"));
+    }
+    let t = match base {
+        "c4" => r"\langle c^4 \rangle",
+        "c2cy2" => r"\langle c^2 c_y^2 \rangle",
+        "c2cxcy" => r"\langle c^2 c_x c_y \rangle",
+        "cx2cy2" => r"\langle c_x^2 c_y^2 \rangle",
+        "cxcy3" => r"\langle c_x c_y^3 \rangle",
+        "cy4" => r"\langle c_y^4 \rangle",
+        "lambda2" => r"\lambda_2",
+        "lambda3_re" => r"\mathrm{Re}\,\lambda_3",
+        "lambda3_im" => r"\mathrm{Im}\,\lambda_3",
+        "T_s" => "T_s",
+        "v_s" => "v_s",
+        _ => return None,
+    };
+    Some(t.to_string())
+}
+
+/// [`quantity`] for an HTML page: typeset (MathML) where it is a formula, escaped text otherwise.
+pub fn quantity_html(q: &str) -> String {
+    let bgk = if q.ends_with("_bgk") { " (BGK)" } else { "" };
+    match quantity_latex(q) {
+        Some(t) => format!("{}{bgk}", super::math::mathml(&t, false)),
+        None => super::html::text(&quantity(q)),
+    }
+}
+
+/// " at α = 0.80" for an HTML page, α typeset.
+pub fn at_alpha_html(alpha: f64) -> String {
+    format!(" at {}", super::math::mathml(&format!(r"\alpha = {}", super::numbers::fixed(alpha, 2)), false))
+}
+
 /// Route order in tables: the paper's series, the exact route, the printed expressions, others.
 pub fn route_rank(r: &str) -> (usize, String) {
     let k = match r {
@@ -56,6 +101,22 @@ pub fn figure_number(name: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The typeset names say what the plain ones say: the same subscripts and moments.
+    #[test]
+    fn latex_names_match_the_plain_names() {
+        assert_eq!(quantity_latex("B22_s_norm").as_deref(), Some("B_{22}(s)/B_{22}(0)"));
+        assert_eq!(quantity_latex("B33_0_bgk").as_deref(), Some("B_{33}(0)"));
+        assert_eq!(quantity_latex("cx2cy2").as_deref(), Some(r"\langle c_x^2 c_y^2 \rangle"));
+        assert_eq!(quantity_latex("n_traj"), None);
+        assert_eq!(quantity_latex("Bxy_0"), None);
+        for q in ["B22_0", "B24_s", "B33_s_norm", "c4", "c2cy2", "c2cxcy", "cx2cy2", "cxcy3", "cy4", "lambda2", "T_s"] {
+            let html = quantity_html(q);
+            assert!(html.starts_with("<math") && super::super::math::errors(&html) == 0, "{q}: {html}");
+        }
+        assert!(quantity_html("B22_0_bgk").ends_with("</math> (BGK)"));
+        assert_eq!(quantity_html("n_traj"), "n_traj");
+    }
     #[test]
     fn names() {
         assert_eq!(quantity("B22_0"), "B₂₂(0)");

@@ -369,8 +369,8 @@ fn table_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> 
     for ps in points_series(fig, &extra) {
         let comps: Vec<Comparison> =
             ps.models.iter().map(|m| compare::compare(&reduced, &theory, &pairing(&ps, m, None))).collect();
-        let qn = names::quantity(&ps.quantity);
-        let at = ps.alpha.map(|a| format!(" at α = {}", fixed(a, 2))).unwrap_or_default();
+        let qn = names::quantity_html(&ps.quantity);
+        let at = ps.alpha.map(names::at_alpha_html).unwrap_or_default();
         let identical = if ps.identical.is_empty() {
             String::new()
         } else {
@@ -390,7 +390,7 @@ fn table_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> 
             head1 += "<th>n</th><th>excl.</th>";
             head2 += "<th></th><th></th>";
         }
-        head1 += &format!("<th>{} ({})</th>", text(&ps.source.to_uppercase()), text(&qn));
+        head1 += &format!("<th>{} ({qn})</th>", text(&ps.source.to_uppercase()));
         head2 += "<th>mean ± stderr</th>";
         for m in &ps.models {
             head1 += &format!("<th colspan=\"2\">{}</th>", text(&m.label));
@@ -465,14 +465,13 @@ fn table_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> 
         };
         let id = format!("tab-{name}-{}{}", ps.quantity, ps.alpha.map(|a| format!("-{}", fixed(a, 2))).unwrap_or_default());
         out += &format!(
-            "<table class=\"data\" id=\"{}\"><caption><b>Table {num}{}.</b> {}{} from <code>{}</code> against theory from \
+            "<table class=\"data\" id=\"{}\"><caption><b>Table {num}·{qn}{at}.</b> {}{} from <code>{}</code> against theory from \
             <code>{}</code>. \
              z = (MD − theory)/stderr; |z| ≥ {Z_MARK} in \
              red.{subset}{identical}</caption><thead>{head1}</tr>{head2}</tr></thead><tbody>{rows}</tbody></table>\n",
             attr(&id),
-            text(&format!("·{qn}{at}")),
-            text(&qn),
-            text(&at),
+            qn,
+            at,
             text(&fig.reduced_path.display().to_string()),
             text(&fig.theory_path.display().to_string()),
         );
@@ -766,7 +765,7 @@ fn routes_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError>
         return Ok(block(&ctx.miss(m)));
     };
     let reduced = fig.reduced.as_deref().unwrap_or(&[]);
-    let qn = names::quantity(&q);
+    let qn = names::quantity_html(&q);
     let mut rows = String::new();
     let mut push = |alpha: f64, s: Option<f64>, md: Option<&ReducedRow>| {
         let ca = compare::curve(theory, &a, &q, alpha);
@@ -858,7 +857,7 @@ fn routes_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError>
          z = (MD − theory)/stderr under each route.</caption><thead><tr><th \
          class=\"l\">{first}</th><th>{a}</th><th>{b}</th><th>Δ (%)</th><th>MD</th><th>z ({a})</th><th>z \
          ({b})</th></tr></thead><tbody>{rows}</tbody></table>",
-        text(&qn),
+        qn,
         alpha.map(|x| format!(" at α = {}", fixed(x, 2))).unwrap_or_default(),
         text(&fig.theory_path.display().to_string())
     )))

@@ -122,8 +122,8 @@ fn verdict_item(
 ) -> String {
     let p = &c.pairing;
     let mut a = verdict_attrs(fig, p, sc);
-    let qn = names::quantity(&ps.quantity);
-    let at = ps.alpha.map(|x| format!(" at α = {}", fixed(x, 2))).unwrap_or_default();
+    let qn = names::quantity_html(&ps.quantity);
+    let at = ps.alpha.map(names::at_alpha_html).unwrap_or_default();
     let figure = if with_figure { format!(" (Fig. {})", names::figure_number(&fig.name)) } else { String::new() };
     let src = if ps.source == "md" { String::new() } else { format!("{} ", ps.source.to_uppercase()) };
     let worst = z_span(fig, p, sc.worst_at.alpha, sc.worst_at.s, sc.worst_z).replacen(
@@ -167,8 +167,8 @@ fn verdict_item(
         "<li data-kind=\"verdict\"{}><span class=\"badge {v}\">{v}</span> {src}{}{}{figure} against <em>{}</em>: {}; {} at {}; \
         largest |z| = {worst} at {}{unscored}{claim_html}.</li>",
         attrs_html(&a),
-        text(&qn),
-        text(&at),
+        qn,
+        at,
         text(&m.label),
         text(&significance_text(sc)),
         text(&size_text(sc)),
@@ -209,7 +209,7 @@ pub(super) fn verdict_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, 
             let Some(sc) = score else {
                 items += &format!(
                     "<li>{} against <em>{}</em>: no point with both a theory value and an error bar.</li>",
-                    text(&names::quantity(&ps.quantity)),
+                    names::quantity_html(&ps.quantity),
                     text(&m.label)
                 );
                 continue;
@@ -359,7 +359,7 @@ fn detail_rows(fig: &FigureInputs, ps: &PointsSeries, reduced: &[ReducedRow], th
         }
         out += &format!(
             "<tr><th class=\"l\">{}</th><td class=\"l\">{}</td>{}{}<td>{}</td><td>{}</td>{th_cells}{measured_cells}</tr>",
-            text(&names::quantity(&ps.quantity)),
+            names::quantity_html(&ps.quantity),
             key_span("alpha", md.alpha, 2),
             md_cells(fig, md),
             md_cells(fig, ds),
@@ -470,7 +470,7 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
             };
             rows += &format!(
                 "<tr><th class=\"l\">{} (Fig. {})</th>{md_cell}{th_cells}{measured_cell}{vs_exact_cell}</tr>",
-                text(&names::quantity(&ps.quantity)),
+                names::quantity_html(&ps.quantity),
                 names::figure_number(name)
             );
             reading.push((ps.quantity.clone(), sc.verdict, paper_verdict));
@@ -482,7 +482,7 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
         return Err(tmpl(format!("{}: none of the figures has a quantity from both MD and DSMC", d.at())));
     }
     let list = |pred: &dyn Fn(&Reading) -> bool| {
-        let v: Vec<String> = reading.iter().filter(|r| pred(r)).map(|r| text(&names::quantity(&r.0))).collect();
+        let v: Vec<String> = reading.iter().filter(|r| pred(r)).map(|r| names::quantity_html(&r.0)).collect();
         if v.is_empty() { "none".to_string() } else { v.join(", ") }
     };
     use compare::Verdict::{Agrees, Close, Differs};
@@ -506,7 +506,7 @@ pub(super) fn diagnosis_directive(ctx: &mut Ctx, d: &Directive) -> Result<String
         list(&shared),
     );
     let mlist = |pred: &dyn Fn(&MeasuredReading) -> bool| {
-        let v: Vec<String> = measured_reading.iter().filter(|r| pred(r)).map(|r| text(&names::quantity(&r.0))).collect();
+        let v: Vec<String> = measured_reading.iter().filter(|r| pred(r)).map(|r| names::quantity_html(&r.0)).collect();
         if v.is_empty() { "none".to_string() } else { v.join(", ") }
     };
     let summary = if measured_reading.iter().any(|r| r.2.is_some()) {
