@@ -463,12 +463,15 @@ fn table_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> 
         } else {
             " n: independent trajectories used; excl.: trajectories flagged inhomogeneous and excluded.".into()
         };
+        let z_rule = format!(
+            "{}; {}",
+            super::math::mathml(r"z = (\mathrm{MD} - \mathrm{theory})/\mathrm{stderr}", false),
+            super::math::mathml(&format!(r"|z| \ge {Z_MARK}"), false)
+        );
         let id = format!("tab-{name}-{}{}", ps.quantity, ps.alpha.map(|a| format!("-{}", fixed(a, 2))).unwrap_or_default());
         out += &format!(
             "<table class=\"data\" id=\"{}\"><caption><b>Table {num}·{qn}{at}.</b> {}{} from <code>{}</code> against theory from \
-            <code>{}</code>. \
-             z = (MD − theory)/stderr; |z| ≥ {Z_MARK} in \
-             red.{subset}{identical}</caption><thead>{head1}</tr>{head2}</tr></thead><tbody>{rows}</tbody></table>\n",
+            <code>{}</code>. {z_rule} in red.{subset}{identical}</caption><thead>{head1}</tr>{head2}</tr></thead><tbody>{rows}</tbody></table>\n",
             attr(&id),
             qn,
             at,

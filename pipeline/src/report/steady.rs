@@ -16,13 +16,18 @@ use crate::table::ReducedRow;
 use crate::units::{BOLTZMANN_COLLISIONS_PER_S, enskog_chi, packing_fraction};
 use theory::{Conditions, Quantity, Route};
 
-/// (reduced quantity, theory quantity, label).
-const ROWS: [(&str, Option<&str>, &str); 4] = [
-    ("T_s", Some("T_over_T0"), "T_s/T(0)"),
-    ("Pxy_s", Some("Pxy_s"), "P_xy,s/(n T_s), kinetic"),
-    ("Pyy_s", Some("Pyy_s"), "P_yy,s/(n T_s), kinetic"),
-    (COLLISION_RATE, None, "collisions per particle per unit s"),
+/// (reduced quantity, theory quantity, label: LaTeX, then text).
+const ROWS: [(&str, Option<&str>, (&str, &str)); 4] = [
+    ("T_s", Some("T_over_T0"), ("T_s/T(0)", "")),
+    ("Pxy_s", Some("Pxy_s"), ("P_{xy,s}/(n T_s)", ", kinetic")),
+    ("Pyy_s", Some("Pyy_s"), ("P_{yy,s}/(n T_s)", ", kinetic")),
+    (COLLISION_RATE, None, ("", "collisions per particle per unit s")),
 ];
+
+/// A formula of the table, typeset.
+fn m(latex: &str) -> String {
+    super::math::mathml(latex, false)
+}
 
 /// 100 (a/b − 1) of two reduced rows, tagged so that the checker recomputes it.
 pub(super) fn md_reldiff_span(path: &str, a: &ReducedRow, b: &ReducedRow) -> String {
@@ -80,13 +85,14 @@ pub(super) fn steady_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, R
                 return Err(tmpl(format!("{}: no MD and DSMC rows of {q} at α = {a} in {}", d.at(), fig.reduced_path.display())));
             };
             let alpha_cell = if i == 0 {
-                format!("<th class=\"l\" rowspan=\"{}\">α = {}</th>", ROWS.len(), fixed(a, 2))
+                format!("<th class=\"l\" rowspan=\"{}\">{}</th>", ROWS.len(), m(&format!(r"\alpha = {}", fixed(a, 2))))
             } else {
                 String::new()
             };
             rows += &format!(
-                "<tr>{alpha_cell}<th class=\"l\">{}</th>{}{}{}{}<td>{}</td></tr>",
-                text(label),
+                "<tr>{alpha_cell}<th class=\"l\">{}{}</th>{}{}{}{}<td>{}</td></tr>",
+                if label.0.is_empty() { String::new() } else { m(label.0) },
+                text(label.1),
                 th("paper").unwrap_or_else(|| "<td>—</td>".into()),
                 th("exact").unwrap_or_else(|| "<td>—</td>".into()),
                 md_cells(fig, md),
@@ -97,22 +103,29 @@ pub(super) fn steady_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, R
     }
     Ok(block(&format!(
         "<table class=\"data steady\" id=\"steady-state\"><caption>The steady state of the runs, from <code>{}</code> \
-         (a = {}, n = {}). Theory (computed by the <code>theory</code> crate when the page is built): the Boltzmann equation \
-         with Grad's closure and the Jenkins–Richman distribution (routes <code>paper</code>, O(ε²), and \
-         <code>exact</code>). At n = {} the Enskog factor of the equilibrium fluid is χ = {} (packing \
-         fraction {}): the collision rate alone would put MD's T_s at T_s(Boltzmann)/χ², {} % below DSMC, and its collisions \
-         per unit s \
-         at χ times DSMC's; the last column shows what MD does. A Maxwellian gives √(2π) = {} collisions per particle per unit \
-         s. P is the kinetic part only (⟨V_iV_j⟩/T_s); MD's collisional \
+         ({}, {}). Theory (computed by the <code>theory</code> crate when the page is built): the Boltzmann equation \
+         with Grad's closure and the Jenkins–Richman distribution (routes <code>paper</code>, {}, and \
+         <code>exact</code>). At {} the Enskog factor of the equilibrium fluid is {} (packing \
+         fraction {}): the collision rate alone would put MD's {} at {}, {} % below DSMC, and its collisions \
+         per unit {} at {} times DSMC's; the last column shows what MD does. A Maxwellian gives {} collisions per particle \
+         per unit {}. {} is the kinetic part only ({}); MD's collisional \
          transfer is not included.</caption><thead><tr><th class=\"l\"></th><th class=\"l\">quantity</th><th>theory (paper)</th>\
          <th>theory (exact)</th><th>MD</th><th>DSMC</th><th>MD/DSMC − 1</th></tr></thead><tbody>{rows}</tbody></table>",
         text(&fig.reduced_path.display().to_string()),
-        super::numbers::repr(cond.shear_rate),
-        fixed(density, 2),
-        fixed(density, 2),
-        fixed(chi, 4),
+        m(&format!("a = {}", super::numbers::repr(cond.shear_rate))),
+        m(&format!("n = {}", fixed(density, 2))),
+        m(r"O(\varepsilon^2)"),
+        m(&format!("n = {}", fixed(density, 2))),
+        m(&format!(r"\chi = {}", fixed(chi, 4))),
         fixed(packing_fraction(density), 4),
+        m("T_s"),
+        m(r"T_s(\mathrm{Boltzmann})/\chi^2"),
         fixed(100.0 * (1.0 - 1.0 / (chi * chi)), 1),
-        fixed(BOLTZMANN_COLLISIONS_PER_S, 4)
+        m("s"),
+        m(r"\chi"),
+        m(&format!(r"\sqrt{{2\pi}} = {}", fixed(BOLTZMANN_COLLISIONS_PER_S, 4))),
+        m("s"),
+        m("P"),
+        m(r"\langle V_i V_j \rangle / T_s"),
     )))
 }
