@@ -58,6 +58,44 @@ impl TournamentTree {
     }
 }
 
+/// What the hold model needs of an event queue.
+trait HoldQueue {
+    fn pop_min(&mut self) -> (usize, f64);
+    fn reschedule(&mut self, i: usize, t: f64);
+}
+
+impl HoldQueue for CalendarQueue {
+    fn pop_min(&mut self) -> (usize, f64) {
+        self.min()
+    }
+    fn reschedule(&mut self, i: usize, t: f64) {
+        self.set(i, t);
+    }
+}
+
+impl HoldQueue for TournamentTree {
+    fn pop_min(&mut self) -> (usize, f64) {
+        self.min()
+    }
+    fn reschedule(&mut self, i: usize, t: f64) {
+        self.set(i, t);
+    }
+}
+
+/// One timed pass of holds: each pops the earliest entry and reschedules it
+/// `x * horizon` later, for each `x` of `steps`. Returns (ns per hold, a
+/// checksum of the popped sequence).
+fn timed_holds(q: &mut impl HoldQueue, steps: &[f64], horizon: f64) -> (f64, usize) {
+    let mut sum = 0usize;
+    let start = Instant::now();
+    for &x in steps {
+        let (i, t) = q.pop_min();
+        sum = sum.wrapping_mul(31).wrapping_add(i);
+        q.reschedule(i, t + x * horizon);
+    }
+    (start.elapsed().as_secs_f64() * 1e9 / steps.len() as f64, sum)
+}
+
 /// The hold model: n entries at times uniform in [0, n), each pop
 /// rescheduling the earliest to its time plus a uniform draw from [0, 2n)
 /// (so about one event per unit time, as the calendar queue's width
@@ -65,32 +103,15 @@ impl TournamentTree {
 /// whether both popped the same sequence).
 pub fn hold(n: usize, holds: usize, seed: u64) -> (f64, f64, bool) {
     use rand::{RngExt, SeedableRng};
-    let draws = |seed| {
-        let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
-        (0..n + holds).map(|_| rng.random::<f64>()).collect::<Vec<f64>>()
-    };
-    let u = draws(seed);
+    let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
+    let u: Vec<f64> = (0..n + holds).map(|_| rng.random::<f64>()).collect();
     let times: Vec<f64> = u[..n].iter().map(|x| x * n as f64).collect();
-    let steps = &u[n..];
     let mut calendar = CalendarQueue::with_capacity(n);
     calendar.rebuild(&times, 0.0, 1.0);
     let mut tree = TournamentTree::with_capacity(n);
     tree.rebuild(&times);
-    let (mut sum_c, mut sum_t) = (0usize, 0usize);
-    let start = Instant::now();
-    for &x in steps {
-        let (i, t) = calendar.min();
-        sum_c = sum_c.wrapping_mul(31).wrapping_add(i);
-        calendar.set(i, t + x * 2.0 * n as f64);
-    }
-    let ns_calendar = start.elapsed().as_secs_f64() * 1e9 / holds as f64;
-    let start = Instant::now();
-    for &x in steps {
-        let (i, t) = tree.min();
-        sum_t = sum_t.wrapping_mul(31).wrapping_add(i);
-        tree.set(i, t + x * 2.0 * n as f64);
-    }
-    let ns_tree = start.elapsed().as_secs_f64() * 1e9 / holds as f64;
+    let (ns_calendar, sum_c) = timed_holds(&mut calendar, &u[n..], 2.0 * n as f64);
+    let (ns_tree, sum_t) = timed_holds(&mut tree, &u[n..], 2.0 * n as f64);
     (ns_calendar, ns_tree, sum_c == sum_t)
 }
 

@@ -236,8 +236,8 @@ mod tests {
 
     #[test]
     fn the_probe_result_parses() {
-        let text = r##"{"viewport_width":390,"scroll_width":390,"scroll_height":100,"images":[],"math_errors":0,"math_font":true,"math":[],
-            "toc":[{"href":"#a","resolves":true}],"too_wide":[]}"##;
+        let text = r##"{"viewport_width":390,"scroll_width":390,"scroll_height":100,"images":[],"math_errors":0,
+            "math_font":true,"math":[],"toc":[{"href":"#a","resolves":true}],"too_wide":[]}"##;
         assert_eq!(Layout::from_json(text).unwrap().toc.len(), 1);
     }
 

@@ -48,7 +48,9 @@ proptest! {
         if valid {
             prop_assert!((2..=sim::params::MAX_PARTICLES).contains(&n));
             prop_assert!(density > 0.0 && system.packing_fraction() <= sim::params::MAX_PACKING_FRACTION);
-            prop_assert!(alpha > 0.0 && alpha <= 1.0 && shear_rate.is_finite() && shear_rate >= 0.0 && t0.is_finite() && t0 > 0.0);
+            prop_assert!(
+                alpha > 0.0 && alpha <= 1.0 && shear_rate.is_finite() && shear_rate >= 0.0 && t0.is_finite() && t0 > 0.0
+            );
         }
         let engine = if edmd { Engine::Edmd } else { Engine::Dsmc };
         let start = Instant::now();

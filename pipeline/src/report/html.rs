@@ -46,7 +46,8 @@ pub fn page(title: &str, toc: &[(String, String)], body: &str, warnings: &str) -
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
-         <title>{}</title>\n<style>\n{CSS}</style>\n{math_css}\n</head>\n<body>\n<main>\n{warnings}\n{body}\n</main>\n</body>\n</html>\n",
+         <title>{}</title>\n<style>\n{CSS}</style>\n{math_css}\n</head>\n<body>\n\
+         <main>\n{warnings}\n{body}\n</main>\n</body>\n</html>\n",
         text(title)
     )
 }

@@ -28,6 +28,11 @@ pub fn mathml(latex: &str, display: bool) -> String {
     out
 }
 
+/// [`mathml`] of an inline formula.
+pub fn inline(latex: &str) -> String {
+    mathml(latex, false)
+}
+
 /// The `<merror>` elements of some HTML: formulas that did not parse.
 pub fn errors(html: &str) -> usize {
     html.matches("<merror").count()

@@ -1,5 +1,48 @@
 //! Typographic names of the tables' quantities and routes.
 
+/// The quantities with a name of their own: (table name, text, LaTeX).
+const NAMED: [(&str, &str, &str); 11] = [
+    ("c4", "⟨c⁴⟩", r"\langle c^4 \rangle"),
+    ("c2cy2", "⟨c²c_y²⟩", r"\langle c^2 c_y^2 \rangle"),
+    ("c2cxcy", "⟨c²c_xc_y⟩", r"\langle c^2 c_x c_y \rangle"),
+    ("cx2cy2", "⟨c_x²c_y²⟩", r"\langle c_x^2 c_y^2 \rangle"),
+    ("cxcy3", "⟨c_xc_y³⟩", r"\langle c_x c_y^3 \rangle"),
+    ("cy4", "⟨c_y⁴⟩", r"\langle c_y^4 \rangle"),
+    ("lambda2", "λ₂", r"\lambda_2"),
+    ("lambda3_re", "Re λ₃", r"\mathrm{Re}\,\lambda_3"),
+    ("lambda3_im", "Im λ₃", r"\mathrm{Im}\,\lambda_3"),
+    ("T_s", "T_s", "T_s"),
+    ("v_s", "v_s", "v_s"),
+];
+
+/// The three forms of a correlation `B<ij>`: normalised two-time, two-time, one-time.
+enum BForm {
+    Norm,
+    TwoTime,
+    OneTime,
+}
+
+/// `B22_s_norm` -> ("22", Norm), `B24_s` -> ("24", TwoTime), `B33_0` -> ("33", OneTime).
+fn b_form(base: &str) -> Option<(&str, BForm)> {
+    let rest = base.strip_prefix('B')?;
+    if let Some(ij) = rest.strip_suffix("_s_norm") {
+        Some((ij, BForm::Norm))
+    } else if let Some(ij) = rest.strip_suffix("_s") {
+        Some((ij, BForm::TwoTime))
+    } else {
+        rest.strip_suffix("_0").map(|ij| (ij, BForm::OneTime))
+    }
+}
+
+/// The name of a form, given how `B<ij>` is written (`B₂₂` or `B_{22}`): `B₂₂(s)/B₂₂(0)`, ….
+fn b_name(b: &str, form: BForm) -> String {
+    match form {
+        BForm::Norm => format!("{b}(s)/{b}(0)"),
+        BForm::TwoTime => format!("{b}(s)"),
+        BForm::OneTime => format!("{b}(0)"),
+    }
+}
+
 /// `B22_0` -> `B₂₂(0)`, `B33_s_norm` -> `B₃₃(s)/B₃₃(0)`, `c2cy2` -> `⟨c²c_y²⟩`, …; unknown names verbatim.
 pub fn quantity(q: &str) -> String {
     let sub = |d: char| match d {
@@ -12,28 +55,9 @@ pub fn quantity(q: &str) -> String {
         Some(b) => (b, " (BGK)"),
         None => (q, ""),
     };
-    let b = |ij: &str| format!("B{}", ij.chars().map(sub).collect::<String>());
-    let name = if let Some(ij) = base.strip_prefix('B').and_then(|r| r.strip_suffix("_s_norm")) {
-        format!("{0}(s)/{0}(0)", b(ij))
-    } else if let Some(ij) = base.strip_prefix('B').and_then(|r| r.strip_suffix("_s")) {
-        format!("{}(s)", b(ij))
-    } else if let Some(ij) = base.strip_prefix('B').and_then(|r| r.strip_suffix("_0")) {
-        format!("{}(0)", b(ij))
-    } else {
-        match base {
-            "c4" => "⟨c⁴⟩".into(),
-            "c2cy2" => "⟨c²c_y²⟩".into(),
-            "c2cxcy" => "⟨c²c_xc_y⟩".into(),
-            "cx2cy2" => "⟨c_x²c_y²⟩".into(),
-            "cxcy3" => "⟨c_xc_y³⟩".into(),
-            "cy4" => "⟨c_y⁴⟩".into(),
-            "lambda2" => "λ₂".into(),
-            "lambda3_re" => "Re λ₃".into(),
-            "lambda3_im" => "Im λ₃".into(),
-            "T_s" => "T_s".into(),
-            "v_s" => "v_s".into(),
-            other => other.into(),
-        }
+    let name = match b_form(base) {
+        Some((ij, form)) => b_name(&format!("B{}", ij.chars().map(sub).collect::<String>()), form),
+        None => NAMED.iter().find(|n| n.0 == base).map_or(base, |n| n.1).to_string(),
     };
     format!("{name}{bgk}")
 }
@@ -42,45 +66,26 @@ pub fn quantity(q: &str) -> String {
 /// None for a name that is not a formula.
 pub fn quantity_latex(q: &str) -> Option<String> {
     let base = q.strip_suffix("_bgk").unwrap_or(q);
-    let b = |ij: &str| (ij.len() == 2 && ij.chars().all(|c| c.is_ascii_digit())).then(|| format!("B_{{{ij}}}"));
-    if let Some(ij) = base.strip_prefix('B').and_then(|r| r.strip_suffix("_s_norm")) {
-        return b(ij).map(|b| format!("{b}(s)/{b}(0)"));
+    match b_form(base) {
+        Some((ij, form)) => {
+            (ij.len() == 2 && ij.chars().all(|c| c.is_ascii_digit())).then(|| b_name(&format!("B_{{{ij}}}"), form))
+        }
+        None => NAMED.iter().find(|n| n.0 == base).map(|n| n.2.to_string()),
     }
-    if let Some(ij) = base.strip_prefix('B').and_then(|r| r.strip_suffix("_s")) {
-        return b(ij).map(|b| format!("{b}(s)"));
-    }
-    if let Some(ij) = base.strip_prefix('B').and_then(|r| r.strip_suffix("_0")) {
-        return b(ij).map(|b| format!("{b}(0)"));
-    }
-    let t = match base {
-        "c4" => r"\langle c^4 \rangle",
-        "c2cy2" => r"\langle c^2 c_y^2 \rangle",
-        "c2cxcy" => r"\langle c^2 c_x c_y \rangle",
-        "cx2cy2" => r"\langle c_x^2 c_y^2 \rangle",
-        "cxcy3" => r"\langle c_x c_y^3 \rangle",
-        "cy4" => r"\langle c_y^4 \rangle",
-        "lambda2" => r"\lambda_2",
-        "lambda3_re" => r"\mathrm{Re}\,\lambda_3",
-        "lambda3_im" => r"\mathrm{Im}\,\lambda_3",
-        "T_s" => "T_s",
-        "v_s" => "v_s",
-        _ => return None,
-    };
-    Some(t.to_string())
 }
 
 /// [`quantity`] for an HTML page: typeset (MathML) where it is a formula, escaped text otherwise.
 pub fn quantity_html(q: &str) -> String {
     let bgk = if q.ends_with("_bgk") { " (BGK)" } else { "" };
     match quantity_latex(q) {
-        Some(t) => format!("{}{bgk}", super::math::mathml(&t, false)),
+        Some(t) => format!("{}{bgk}", super::math::inline(&t)),
         None => super::html::text(&quantity(q)),
     }
 }
 
 /// " at α = 0.80" for an HTML page, α typeset.
 pub fn at_alpha_html(alpha: f64) -> String {
-    format!(" at {}", super::math::mathml(&format!(r"\alpha = {}", super::numbers::fixed(alpha, 2)), false))
+    format!(" at {}", super::math::inline(&format!(r"\alpha = {}", super::numbers::fixed(alpha, 2))))
 }
 
 /// Route order in tables: the paper's series, the exact route, the printed expressions, others.

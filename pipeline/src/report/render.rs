@@ -465,13 +465,14 @@ fn table_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> 
         };
         let z_rule = format!(
             "{}; {}",
-            super::math::mathml(r"z = (\mathrm{MD} - \mathrm{theory})/\mathrm{stderr}", false),
-            super::math::mathml(&format!(r"|z| \ge {Z_MARK}"), false)
+            super::math::inline(r"z = (\mathrm{MD} - \mathrm{theory})/\mathrm{stderr}"),
+            super::math::inline(&format!(r"|z| \ge {Z_MARK}"))
         );
         let id = format!("tab-{name}-{}{}", ps.quantity, ps.alpha.map(|a| format!("-{}", fixed(a, 2))).unwrap_or_default());
         out += &format!(
             "<table class=\"data\" id=\"{}\"><caption><b>Table {num}·{qn}{at}.</b> {}{} from <code>{}</code> against theory from \
-            <code>{}</code>. {z_rule} in red.{subset}{identical}</caption><thead>{head1}</tr>{head2}</tr></thead><tbody>{rows}</tbody></table>\n",
+            <code>{}</code>. {z_rule} in red.{subset}{identical}</caption>\
+            <thead>{head1}</tr>{head2}</tr></thead><tbody>{rows}</tbody></table>\n",
             attr(&id),
             qn,
             at,
@@ -1248,7 +1249,7 @@ pub fn render(opts: &Options) -> Result<Page, ReportError> {
                 // (numbers, MathML with its LaTeX annotation) Markdown would otherwise read as
                 // emphasis, strike-through or math; the HTML replaces it afterwards.
                 let core = h.trim();
-                let at = h.find(core).unwrap_or(0);
+                let at = h.len() - h.trim_start().len();
                 md.push_str(&h[..at]);
                 md.push_str(&placeholder(outputs.len()));
                 md.push_str(&h[at + core.len()..]);

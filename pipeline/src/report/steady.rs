@@ -8,6 +8,7 @@ use super::ReportError;
 use super::compare::same;
 use super::directive::Directive;
 use super::html::{block, text};
+use super::math::inline as m;
 use super::numbers::repr;
 use super::numbers::{fixed, span};
 use super::render::{Ctx, md_cells, tmpl};
@@ -23,11 +24,6 @@ const ROWS: [(&str, Option<&str>, (&str, &str)); 4] = [
     ("Pyy_s", Some("Pyy_s"), ("P_{yy,s}/(n T_s)", ", kinetic")),
     (COLLISION_RATE, None, ("", "collisions per particle per unit s")),
 ];
-
-/// A formula of the table, typeset.
-fn m(latex: &str) -> String {
-    super::math::mathml(latex, false)
-}
 
 /// 100 (a/b − 1) of two reduced rows, tagged so that the checker recomputes it.
 pub(super) fn md_reldiff_span(path: &str, a: &ReducedRow, b: &ReducedRow) -> String {

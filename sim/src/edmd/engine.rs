@@ -746,19 +746,26 @@ impl System {
     }
 
     /// Full predictions for both disks of a collision (already streamed to
-    /// `now`): the earliest collision of each over its 3x3 block (in one
-    /// walk when they share a cell) and its next crossing. Returns the event
-    /// times.
+    /// `now`): their next crossings first, which need no memory, so that the
+    /// queue slots they name (most often the new events' slots: a collision
+    /// is rarely followed by another before a crossing) can be prefetched
+    /// during the scans; then the earliest collision of each over its 3x3
+    /// block, in one walk when they share a cell. Returns the event times.
     #[inline(always)]
     fn predict_pair(&mut self, i: usize, j: usize) -> (f64, f64) {
+        let (ei, ej) = (self.exits(i), self.exits(j));
+        if self.hints.queue_slot {
+            for [(tx, _), (ty, _)] in [ei, ej] {
+                self.queue.prefetch_slot_for(tx.min(ty));
+            }
+        }
         if self.grid.cell_of(i) == self.grid.cell_of(j) {
             let [si, sj] = self.scan_stencil_pair(i, j);
-            let (ei, ej) = (self.exits(i), self.exits(j));
             (self.predict_with(i, si, ei), self.predict_with(j, sj, ej))
         } else {
-            let (si, ei) = (self.scan_stencil(i), self.exits(i));
+            let si = self.scan_stencil(i);
             let ti = self.predict_with(i, si, ei);
-            let (sj, ej) = (self.scan_stencil(j), self.exits(j));
+            let sj = self.scan_stencil(j);
             (ti, self.predict_with(j, sj, ej))
         }
     }
@@ -852,15 +859,6 @@ impl System {
                 b.start = t;
             }
             b.last = t;
-        }
-        if self.hints.queue_slot {
-            // the exits need no memory, and the queue slots they name are
-            // most often the new events' (a collision is rarely followed by
-            // another before a crossing): fetched during the scans
-            for k in [i, j] {
-                let [(tx, _), (ty, _)] = self.exits(k);
-                self.queue.prefetch_slot_for(tx.min(ty));
-            }
         }
         let (ti, tj) = self.predict_pair(i, j);
         self.queue.set(i, ti);
