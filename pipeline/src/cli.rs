@@ -32,15 +32,22 @@ impl Selection {
 /// The most worker threads a stage accepts (a larger number is a typo, not a machine).
 pub const MAX_THREADS: usize = 1024;
 
-/// Sizes rayon's global pool; `None` keeps the default (all cores). Results never depend on it.
+/// The stack of each worker thread. Reading a Parquet file's footer (polars' Thrift decoder)
+/// needs more than the 2 MiB threads get by default: verifying the paper profile's cache
+/// overflowed it. Only the pages a thread touches are committed.
+pub const WORKER_STACK_BYTES: usize = 64 << 20;
+
+/// Sets up rayon's global pool: `threads` workers (`None`: all cores), each with
+/// [`WORKER_STACK_BYTES`] of stack. Results never depend on the thread count.
 pub fn init_threads(threads: Option<usize>) -> anyhow::Result<()> {
+    let mut pool = rayon::ThreadPoolBuilder::new().stack_size(WORKER_STACK_BYTES);
     if let Some(n) = threads {
         if n == 0 || n > MAX_THREADS {
             anyhow::bail!("--threads {n}: allowed: 1 to {MAX_THREADS} (default: all cores)");
         }
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global().context("setting up the thread pool")?;
+        pool = pool.num_threads(n);
     }
-    Ok(())
+    pool.build_global().context("setting up the thread pool")
 }
 
 /// A clap value parser for a tolerance: a finite number > 0.

@@ -274,12 +274,12 @@ fn synthetic_report_renders_and_passes_its_own_check() {
             "How to read this report",
             "The system and the statistics",
             "Theory: equations, routes and errata",
-            "Figure 1: B₂₂(0) against α",
-            "Figure 2: the other elements of B(0)",
+            r"Figure 1: $B_{22}(0)$ against $\alpha$",
+            "Figure 2: the other elements of $B(0)$",
             "Figure 3: the one-particle moments",
-            "Figure 4: B₂₂(0) and B₂₄(0) with BGK moments",
-            "Figure 5: decay of B₂₂(s)/B₂₂(0)",
-            "Figure 6: decay of B₃₃(s)/B₃₃(0)",
+            "Figure 4: $B_{22}(0)$ and $B_{24}(0)$ with BGK moments",
+            "Figure 5: decay of $B_{22}(s)/B_{22}(0)$",
+            "Figure 6: decay of $B_{33}(s)/B_{33}(0)$",
             "Figure 7: the common long-time decay",
             "The steady state",
             "The Boltzmann-level diagnosis",
@@ -377,6 +377,14 @@ fn tampering_with_the_page_or_a_table_fails_the_check() {
     assert!(check::check(&v, &fx.dir).unwrap_err().iter().any(|e| e.contains("does not show")));
     let v = html.replacen("data-outcome=\"holds in part\"", "data-outcome=\"holds\"", 1);
     assert!(check::check(&v, &fx.dir).unwrap_err().iter().any(|e| e.contains("the claim")));
+    // ... or its typeset statistics: the chi-square's source, or the MathML a reader sees
+    let at = html.find("data-kind=\"verdict\"").expect("a verdict");
+    let chi = at + html[at..].find(r"\chi^2 = ").expect("a typeset chi-square") + r"\chi^2 = ".len();
+    let bad = format!("{}9{}", &html[..chi], &html[chi..]);
+    assert!(check::check(&bad, &fx.dir).unwrap_err().iter().any(|e| e.contains("does not show")), "annotation edited");
+    let mn = at + html[at..].find("<mo>=</mo><mn>").expect("a typeset number") + "<mo>=</mo><mn>".len();
+    let bad = format!("{}9{}", &html[..mn], &html[mn..]);
+    assert!(check::check(&bad, &fx.dir).unwrap_err().iter().any(|e| e.contains("does not show")), "MathML edited");
     // 4b. the jackknife replicates replaced by another run's: the lag covariance no longer matches
     let jk = fx.opts.data.join("reduced/fig6.jackknife.parquet");
     let saved = std::fs::read(&jk).unwrap();

@@ -151,10 +151,19 @@ fn check(chrome: Option<&Path>, page: &Path, out: &Path, sections: bool) -> Resu
         let layout = probe(&tab)?;
         let png = capture(&tab, layout.viewport_width, 0.0, layout.scroll_height)?;
         if sections {
+            // cut from the full-page screenshot: one capture per section re-rasterises the
+            // whole page each time, minutes for a page with two thousand formulas
+            let full =
+                image::load_from_memory_with_format(&png, image::ImageFormat::Png).context("the screenshot is not a PNG")?;
             for (k, (name, y, h)) in layout.sections().into_iter().enumerate() {
-                let png = capture(&tab, layout.viewport_width, y, h)?;
+                let (top, height) = (y.max(0.0) as u32, h.max(1.0) as u32);
+                let height = height.min(full.height().saturating_sub(top)).max(1);
+                let mut bytes = Vec::new();
+                full.crop_imm(0, top, full.width(), height)
+                    .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+                    .context("encoding a section's screenshot")?;
                 let slug: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '-' }).collect();
-                write_atomic(&out.join(format!("screenshot-{}-{k:02}-{}.png", v.name, slug.trim_matches('-'))), &png)?;
+                write_atomic(&out.join(format!("screenshot-{}-{k:02}-{}.png", v.name, slug.trim_matches('-'))), &bytes)?;
             }
         }
         let path = out.join(format!("screenshot-{}.png", v.name));

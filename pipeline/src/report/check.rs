@@ -11,9 +11,9 @@
 
 use super::base64;
 use super::compare::{self, Pairing, Score, same};
-use super::numbers::{fmt_p, parse_shown, pct};
+use super::directives::{significance_text, size_text};
+use super::numbers::{p_formula, parse_shown, pct};
 use super::provenance;
-use super::verdicts::{significance_text, size_text};
 use crate::table::{self, ReducedRow, ReplicateRow, TheoryRow};
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -54,7 +54,31 @@ fn parse_attrs(tag: &str) -> BTreeMap<String, String> {
     out
 }
 
+/// Each `<math>…</math>` of some HTML replaced by `$source$`, its LaTeX annotation (still
+/// escaped): the text a verdict's formulas were written as. A formula whose MathML is not what
+/// its annotation typesets to (edited by hand) becomes `$?$`, which no expected text contains.
+fn math_as_source(s: &str) -> String {
+    let mut out = String::new();
+    let mut rest = s;
+    while let Some(i) = rest.find("<math") {
+        out.push_str(&rest[..i]);
+        let Some(end) = rest[i..].find("</math>").map(|e| i + e) else { break };
+        let m = &rest[i..end];
+        let src = m.split("<annotation encoding=\"application/x-tex\">").nth(1).and_then(|a| a.split("</annotation>").next());
+        let display = m[..m.find('>').unwrap_or(0)].contains("display=\"block\"");
+        let faithful = src.filter(|src| super::math::mathml(&unescape(src), display) == format!("{m}</math>"));
+        out.push('$');
+        out.push_str(faithful.unwrap_or("?"));
+        out.push('$');
+        rest = &rest[end + "</math>".len()..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// The text of some HTML, tags removed and entities decoded; formulas as `$source$`.
 fn strip_tags(s: &str) -> String {
+    let s = &math_as_source(s);
     let mut out = String::new();
     let mut in_tag = false;
     for c in s.chars() {
@@ -340,8 +364,8 @@ fn check_score(e: &Element, sc: &Score) -> Result<(), String> {
             sc.significance.points, sc.significance.p_value, sc.significance.chi2, sc.size
         ));
     }
-    let mut shown = vec![v.to_string(), fmt_p(sc.significance.p_value), pct(sc.size)];
-    if e.inner.contains("largest |z|") {
+    let mut shown = vec![v.to_string(), format!("${}$", p_formula(sc.significance.p_value)), pct(sc.size)];
+    if e.inner.contains("largest deviation") {
         shown.push(significance_text(sc));
         shown.push(size_text(sc));
     }
@@ -531,6 +555,18 @@ mod tests {
         assert!(check_element(&mut t, &els[0]).is_ok());
         let bad = Element { inner: "0.81".into(), ..els[0].clone() };
         assert!(check_element(&mut t, &bad).is_err());
+    }
+
+    #[test]
+    fn formulas_read_back_as_their_source_unless_edited() {
+        let m = super::super::math::mathml(r"\chi^2 = 4.1", false);
+        let html = format!("<li>a {m}, <b>b</b> &lt; c</li>");
+        assert_eq!(strip_tags(&html), r"a $\chi^2 = 4.1$, b < c");
+        let edited = html.replacen("<mn>4.1</mn>", "<mn>4.7</mn>", 1);
+        assert_ne!(edited, html, "the formula has a number to edit");
+        assert_eq!(strip_tags(&edited), "a $?$, b < c");
+        let s_lt = super::super::math::mathml("s<t", true);
+        assert_eq!(strip_tags(&s_lt), "$s<t$");
     }
 
     #[test]

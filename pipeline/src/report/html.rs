@@ -1,55 +1,102 @@
-//! HTML escaping and the page shell: one file, no external resources, journal-like typography.
+//! HTML escaping, the tagged elements the checker reads back, and the page shell: one file, no
+//! external resources, journal-like typography. The page and every directive's output are
+//! `maud` templates; only [`element`] writes a tag by hand, because its data attributes are
+//! named at run time (maud's attribute names are fixed at compile time).
 
+use maud::{DOCTYPE, Markup, PreEscaped, html};
+
+/// Text escaped for HTML content (`&`, `<`, `>`), e.g. a formula's LaTeX source kept as its annotation.
 pub fn text(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
+/// Text escaped for a double-quoted attribute value.
 pub fn attr(s: &str) -> String {
     text(s).replace('"', "&quot;")
 }
 
+/// `<tag class="…" data-kind="…" data-k="v" …>inner</tag>`: an element that `paper --check` finds
+/// by its `data-kind` and recomputes from its data attributes (`data-` is prefixed here).
+pub fn element(tag: &str, class: Option<&str>, kind: &str, attrs: &[(&str, String)], inner: Markup) -> Markup {
+    let mut s = format!("<{tag}");
+    if let Some(c) = class {
+        s += &format!(" class=\"{}\"", attr(c));
+    }
+    s += &format!(" data-kind=\"{}\"", attr(kind));
+    for (k, v) in attrs {
+        s += &format!(" data-{k}=\"{}\"", attr(v));
+    }
+    s += &format!(">{}</{tag}>", inner.into_string());
+    PreEscaped(s)
+}
+
 /// A block of generated HTML, on lines of its own (blank lines removed), set apart by blank
 /// lines so that the directive it replaces is a paragraph of its own.
-pub fn block(s: &str) -> String {
+pub fn block(m: Markup) -> String {
+    let s = m.into_string();
     let body: Vec<&str> = s.lines().filter(|l| !l.trim().is_empty()).collect();
     format!("\n\n{}\n\n", body.join("\n"))
 }
 
-pub fn warning_box(items: &[String]) -> String {
-    if items.is_empty() {
-        return String::new();
+/// The box saying which inputs a page rendered with `--allow-missing` lacks.
+pub fn warning_box(items: &[String]) -> Markup {
+    html! {
+        @if !items.is_empty() {
+            div.warning role="alert" {
+                strong { "Incomplete report (rendered with --allow-missing)." }
+                " The following inputs were missing; the numbers and verdicts that need them are absent:"
+                ul { @for w in items { li { (w) } } }
+            }
+        }
     }
-    let li: String = items.iter().map(|w| format!("<li>{}</li>", text(w))).collect();
-    format!(
-        "<div class=\"warning\" role=\"alert\"><strong>Incomplete report (rendered with --allow-missing).</strong> \
-         The following inputs were missing; the numbers and verdicts that need them are absent:<ul>{li}</ul></div>"
-    )
+}
+
+/// `<div class="missing">Missing input: <code>what</code></div>`.
+pub fn missing_box(what: &str) -> Markup {
+    html! { div.missing { "Missing input: " code { (what) } } }
+}
+
+/// An entry of the table of contents: the heading's id and its HTML (typeset where it has math).
+pub struct TocEntry {
+    pub id: String,
+    pub text: String,
+    pub html: String,
 }
 
 /// The whole page. Every table sits in a box of its own that scrolls
 /// sideways when the table is wider than the column (a phone, the wide
 /// diagnosis tables), so that the page itself never does.
-pub fn page(title: &str, toc: &[(String, String)], body: &str, warnings: &str) -> String {
+pub fn page(title: &str, toc: &[TocEntry], body: &str, warnings: Markup) -> String {
     let body = body.replace("<table", "<div class=\"scroll\"><table").replace("</table>", "</table></div>");
-    // the math stylesheet and fonts (about 0.7 MB) only where there is math
-    // (a style element of its own: the stylesheet starts with @namespace, which CSS accepts only
-    // before every rule of a sheet)
-    let math_css =
-        if body.contains("<math") { format!("<style>\n{}</style>\n", super::math::stylesheet()) } else { String::new() };
-    let toc_items: String = toc.iter().map(|(id, t)| format!("<li><a href=\"#{}\">{}</a></li>", attr(id), text(t))).collect();
-    let nav = format!("<nav class=\"toc\"><h2 class=\"toc-title\">Contents</h2><ol>{toc_items}</ol></nav>\n");
+    let nav = html! {
+        nav.toc {
+            h2.toc-title { "Contents" }
+            ol { @for t in toc { li { a href={ "#" (t.id) } { (PreEscaped(&t.html)) } } } }
+        }
+    };
     // the contents go where the template marks them (after the title and abstract), else first
     let body = match body.find(CONTENTS_MARK) {
-        Some(at) => format!("{}{nav}{}", &body[..at], &body[at + CONTENTS_MARK.len()..]),
-        None => format!("{nav}{body}"),
+        Some(at) => format!("{}{}\n{}", &body[..at], nav.into_string(), &body[at + CONTENTS_MARK.len()..]),
+        None => format!("{}\n{body}", nav.into_string()),
     };
-    format!(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
-         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
-         <title>{}</title>\n<style>\n{CSS}</style>\n{math_css}\n</head>\n<body>\n\
-         <main>\n{warnings}\n{body}\n</main>\n</body>\n</html>\n",
-        text(title)
-    )
+    let has_math = body.contains("<math");
+    let doc = html! {
+        (DOCTYPE)
+        html lang="en" {
+            head {
+                meta charset="utf-8";
+                meta name="viewport" content="width=device-width, initial-scale=1";
+                title { (title) }
+                style { (PreEscaped(CSS)) }
+                // the math stylesheet and fonts (about 0.7 MB) only where there is math, in a
+                // style element of its own: it starts with @namespace, which CSS accepts only
+                // before every rule of a sheet
+                @if has_math { style { (PreEscaped(super::math::stylesheet())) } }
+            }
+            body { main { (warnings) "\n" (PreEscaped(body)) "\n" } }
+        }
+    };
+    doc.into_string() + "\n"
 }
 
 /// Where a template wants the table of contents (an HTML comment of its own).
@@ -80,6 +127,9 @@ nav.toc h2 { font-size: 0.9rem; margin: 0.4rem 0; text-transform: uppercase; let
 nav.toc ol { margin: 0; padding-left: 1.4rem; columns: 2; }
 figure.fig { margin: 1.6rem 0; text-align: center; }
 figure.fig img { max-width: 100%; height: auto; }
+/* on a phone, figures of several panels keep a readable width and scroll sideways in their own box */
+@media screen and (max-width: 600px) {
+  figure.multi .plot { overflow-x: auto; } figure.multi .plot img { max-width: none; width: 720px; } }
 figcaption { font-size: 0.88rem; text-align: justify; margin-top: 0.4rem; line-height: 1.4; }
 figcaption .files { color: var(--muted); }
 details { font-size: 0.85rem; margin: 0.4rem 0; } summary { cursor: pointer; color: var(--muted); }
@@ -91,7 +141,7 @@ tbody tr:last-child td { border-bottom: 1.5px solid var(--rule); }
 th, td { padding: 0.18rem 0.55rem; text-align: right; white-space: nowrap; }
 th { font-weight: 600; } td.l, th.l { text-align: left; }
 td.z-bad { color: var(--bad); font-weight: 600; } td.z-ok { color: var(--ok); }
-.pm { color: var(--muted); }
+.pm { color: var(--muted); } .nobr { white-space: nowrap; }
 .verdict { border-left: 4px solid var(--light); padding: 0.3rem 0.9rem; margin: 0.8rem 0;
            font-size: 0.92rem; background: #fafaf8; }
 .verdict ul { margin: 0.2rem 0; padding-left: 1.2rem; }
@@ -124,7 +174,8 @@ math[display="block"] { max-width: 100%; overflow-x: auto; }
 @page { size: A4; margin: 15mm 12mm 16mm; }
 @media print {
   html { font-size: 9.5pt; } main { max-width: none; padding: 0; } a { color: inherit; }
-  nav.toc ol { columns: 2; } .scroll { overflow: visible; } table { font-size: 6.8pt; }
+  nav.toc ol { columns: 2; } .scroll { overflow: visible; } table { font-size: 7.2pt; }
+  .scroll caption { position: static; max-width: none; } .scroll > table { margin: 0 auto; }
   figure, tr, .verdict { break-inside: avoid; } thead { display: table-header-group; }
   h2, h3, caption { break-after: avoid; } }
 "#;

@@ -3,6 +3,7 @@
 //! needs, embedded in the page (`assets/`, see its README).
 
 use super::base64;
+use maud::{Markup, PreEscaped};
 use pulldown_latex::config::DisplayMode;
 use pulldown_latex::{Parser, RenderConfig, Storage, push_mathml};
 
@@ -28,9 +29,45 @@ pub fn mathml(latex: &str, display: bool) -> String {
     out
 }
 
-/// [`mathml`] of an inline formula.
-pub fn inline(latex: &str) -> String {
-    mathml(latex, false)
+/// [`mathml`] of an inline formula, for a template.
+pub fn inline(latex: &str) -> Markup {
+    PreEscaped(mathml(latex, false))
+}
+
+/// Every inline formula of some HTML kept on one line with the punctuation that touches it
+/// (`(`, `[` before; `,` `.` `;` `:` `)` `]` `%` after), in a `<span class="nobr">`: a browser may
+/// otherwise break the line between a formula and its comma, as it may around an image.
+pub fn bind_punctuation(html: &str) -> String {
+    const BEFORE: &[char] = &['(', '['];
+    const AFTER: &[char] = &[',', '.', ';', ':', ')', ']', '%'];
+    let mut out = String::with_capacity(html.len() + html.len() / 50);
+    let mut rest = html;
+    while let Some(i) = rest.find("<math") {
+        let Some(len) = rest[i..].find("</math>").map(|e| e + "</math>".len()) else { break };
+        let m = &rest[i..i + len];
+        if m[..m.find('>').unwrap_or(0)].contains("display=\"block\"") {
+            out.push_str(&rest[..i + len]);
+            rest = &rest[i + len..];
+            continue;
+        }
+        let head = &rest[..i];
+        let lead = head.len() - head.trim_end_matches(BEFORE).len();
+        let after = &rest[i + len..];
+        let trail = after.len() - after.trim_start_matches(AFTER).len();
+        if lead == 0 && trail == 0 {
+            out.push_str(&rest[..i + len]);
+        } else {
+            out.push_str(&head[..head.len() - lead]);
+            out.push_str("<span class=\"nobr\">");
+            out.push_str(&head[head.len() - lead..]);
+            out.push_str(m);
+            out.push_str(&after[..trail]);
+            out.push_str("</span>");
+        }
+        rest = &after[trail..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// The `<merror>` elements of some HTML: formulas that did not parse.
@@ -86,6 +123,14 @@ mod tests {
         assert_eq!(failed_sources(&format!("a {} b {}", mathml("x", false), bad)), [r"\nosuchcommand x"]);
     }
 
+    #[test]
+    fn a_formula_keeps_its_punctuation_on_its_line() {
+        let (x, y) = (mathml("x", false), mathml("y", true));
+        assert_eq!(bind_punctuation(&format!("a ({x}), b {x} c")), format!("a <span class=\"nobr\">({x}),</span> b {x} c"));
+        assert_eq!(bind_punctuation(&format!("{y}.")), format!("{y}."), "a display formula is a block of its own");
+        assert_eq!(bind_punctuation("no math (here)."), "no math (here).");
+    }
+
     /// The source kept as annotation is escaped: `s<t` cannot open a tag.
     #[test]
     fn the_annotation_is_escaped() {
@@ -105,7 +150,7 @@ mod tests {
     #[test]
     fn errata_math_parses() {
         let md = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../paper/errata.md")).unwrap();
-        let (html, _, _) = super::super::render::markdown(&md, false);
+        let html = super::super::markdown::render(&md, false).html;
         let bad: Vec<&str> = html.split("<merror").skip(1).map(|s| &s[..s.len().min(200)]).collect();
         assert!(bad.is_empty(), "{} formula(s) of errata.md do not parse: {bad:#?}", bad.len());
     }

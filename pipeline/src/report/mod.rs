@@ -3,28 +3,30 @@
 //! and figures into one self-contained HTML page, and the checker that reads that page back.
 //!
 //! - [`directive`]: the placeholder syntax;
-//! - [`render`]: directives → HTML from `data/theory`, `data/reduced`, `figures/out`; Markdown → page;
-//! - [`compare`]: MD against theory, z-scores and the scoring of a series;
-//! - [`verdicts`]: the verdict, conclusions and diagnosis directives;
-//! - [`steady`]: the steady state, theory against MD and DSMC;
-//! - [`decomposition`]: each B_ij(0) gap split into its one-particle and correlation parts;
-//! - [`numbers`]: every number as a tagged `<span>` stating its source and decimals;
+//! - [`render`]: the page: directives → HTML, Markdown → HTML, the shell around it;
+//! - [`directives`]: one module per directive (tables, figures, verdicts, the diagnosis, the
+//!   steady state, the decomposition, errata, provenance, timings, inline numbers), from
+//!   `data/theory`, `data/reduced`, `figures/out`, written as `maud` templates;
+//! - [`series`]: what a figure compares; [`compare`]: MD against theory, z-scores and scores;
+//! - [`markdown`], [`math`]: Markdown and its LaTeX (MathML); [`html`]: escaping, the shell;
+//! - [`numbers`], [`spans`]: every number as a tagged `<span>` stating its source and decimals;
 //! - [`check`]: the page read back and compared with the tables;
 //! - [`provenance`]: git, config hashes, machine, stage timings.
 
 pub mod base64;
 pub mod check;
 pub mod compare;
-pub mod decomposition;
 pub mod directive;
+pub mod directives;
 pub mod html;
+pub mod markdown;
 pub mod math;
 pub mod names;
 pub mod numbers;
 pub mod provenance;
 pub mod render;
-pub mod steady;
-pub mod verdicts;
+pub mod series;
+pub mod spans;
 
 use crate::config::Profile;
 use std::path::PathBuf;

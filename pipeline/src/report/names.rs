@@ -1,5 +1,7 @@
 //! Typographic names of the tables' quantities and routes.
 
+use maud::{Markup, html};
+
 /// The quantities with a name of their own: (table name, text, LaTeX).
 const NAMED: [(&str, &str, &str); 11] = [
     ("c4", "⟨c⁴⟩", r"\langle c^4 \rangle"),
@@ -75,17 +77,16 @@ pub fn quantity_latex(q: &str) -> Option<String> {
 }
 
 /// [`quantity`] for an HTML page: typeset (MathML) where it is a formula, escaped text otherwise.
-pub fn quantity_html(q: &str) -> String {
-    let bgk = if q.ends_with("_bgk") { " (BGK)" } else { "" };
+pub fn quantity_html(q: &str) -> Markup {
     match quantity_latex(q) {
-        Some(t) => format!("{}{bgk}", super::math::inline(&t)),
-        None => super::html::text(&quantity(q)),
+        Some(t) => html! { (super::math::inline(&t)) @if q.ends_with("_bgk") { " (BGK)" } },
+        None => html! { (quantity(q)) },
     }
 }
 
 /// " at α = 0.80" for an HTML page, α typeset.
-pub fn at_alpha_html(alpha: f64) -> String {
-    format!(" at {}", super::math::inline(&format!(r"\alpha = {}", super::numbers::fixed(alpha, 2))))
+pub fn at_alpha_html(alpha: f64) -> Markup {
+    html! { " at " (super::math::inline(&format!(r"\alpha = {}", super::numbers::fixed(alpha, 2)))) }
 }
 
 /// Route order in tables: the paper's series, the exact route, the printed expressions, others.
@@ -116,11 +117,11 @@ mod tests {
         assert_eq!(quantity_latex("n_traj"), None);
         assert_eq!(quantity_latex("Bxy_0"), None);
         for q in ["B22_0", "B24_s", "B33_s_norm", "c4", "c2cy2", "c2cxcy", "cx2cy2", "cxcy3", "cy4", "lambda2", "T_s"] {
-            let html = quantity_html(q);
+            let html = quantity_html(q).into_string();
             assert!(html.starts_with("<math") && super::super::math::errors(&html) == 0, "{q}: {html}");
         }
-        assert!(quantity_html("B22_0_bgk").ends_with("</math> (BGK)"));
-        assert_eq!(quantity_html("n_traj"), "n_traj");
+        assert!(quantity_html("B22_0_bgk").into_string().ends_with("</math> (BGK)"));
+        assert_eq!(quantity_html("n_traj").into_string(), "n_traj");
     }
     #[test]
     fn names() {

@@ -2,7 +2,8 @@
 //! `<span class="num" data-kind=… data-dp=…>` whose attributes say where it came from, so that
 //! [`super::check`] can read it back and compare it with the tables.
 
-use super::html::attr;
+use super::html::element;
+use maud::{Markup, html};
 
 /// Decimals that show two significant digits of a standard error (0.0123 -> 3, 0.4 -> 2, 3.1 -> 1).
 pub fn decimals_for_stderr(err: f64) -> usize {
@@ -33,25 +34,20 @@ pub fn repr(x: f64) -> String {
 }
 
 /// One checked number. `attrs` are the provenance attributes (`data-` prefix added here).
-pub fn span(kind: &str, attrs: &[(&str, String)], value: f64, dp: usize) -> String {
-    let mut s = format!("<span class=\"num\" data-kind=\"{kind}\" data-dp=\"{dp}\"");
-    for (k, v) in attrs {
-        s.push_str(&format!(" data-{k}=\"{}\"", attr(v)));
-    }
-    s.push('>');
-    s.push_str(&fixed(value, dp));
-    s.push_str("</span>");
-    s
+pub fn span(kind: &str, attrs: &[(&str, String)], value: f64, dp: usize) -> Markup {
+    let mut all = vec![("dp", dp.to_string())];
+    all.extend(attrs.iter().cloned());
+    element("span", Some("num"), kind, &all, html! { (fixed(value, dp)) })
 }
 
-/// A p-value as text: three decimals down to 0.001, then "2.3 × 10⁻⁸", and "< 10⁻³⁰⁰" where it
-/// underflows.
-pub fn fmt_p(p: f64) -> String {
+/// A p-value as a LaTeX formula: `p = 0.412`, `p = 2.3 \times 10^{-8}`, and `p < 10^{-300}`
+/// where it underflows (a mantissa that rounds to 10 moves to the next power).
+pub fn p_formula(p: f64) -> String {
     if p >= 0.001 {
-        return format!("{p:.3}");
+        return format!("p = {p:.3}");
     }
     if p < 1e-300 {
-        return "< 10⁻³⁰⁰".into();
+        return "p < 10^{-300}".into();
     }
     let e = p.log10().floor() as i32;
     let (mut m, mut e) = (p / 10f64.powi(e), e);
@@ -59,7 +55,7 @@ pub fn fmt_p(p: f64) -> String {
         m /= 10.0;
         e += 1;
     }
-    format!("{m:.1} × 10{}", crate::plot::ticks::superscript(e))
+    format!("p = {m:.1} \\times 10^{{{e}}}")
 }
 
 /// A fraction as a percentage with one decimal: 0.0234 -> "2.3 %".
@@ -84,13 +80,13 @@ mod tests {
 
     #[test]
     fn p_values_and_percentages() {
-        assert_eq!(fmt_p(0.41234), "0.412");
-        assert_eq!(fmt_p(0.001), "0.001");
-        assert_eq!(fmt_p(2.34e-8), "2.3 × 10⁻⁸");
-        assert_eq!(fmt_p(9.97e-5), "1.0 × 10⁻⁴");
-        assert_eq!(fmt_p(0.0), "< 10⁻³⁰⁰");
         assert_eq!(pct(0.0234), "2.3 %");
-        assert_eq!(pct(-0.5), "\u{2212}50.0 %");
+        assert_eq!(p_formula(0.41234), "p = 0.412");
+        assert_eq!(p_formula(2.34e-8), r"p = 2.3 \times 10^{-8}");
+        assert_eq!(p_formula(9.97e-5), r"p = 1.0 \times 10^{-4}");
+        assert_eq!(p_formula(0.0), "p < 10^{-300}");
+        assert_eq!(p_formula(0.001), "p = 0.001");
+        assert_eq!(p_formula(9.99e-4), r"p = 1.0 \times 10^{-3}");
     }
 
     #[test]

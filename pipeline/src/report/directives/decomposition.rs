@@ -3,17 +3,22 @@
 //! moment: the Jenkins–Richman distribution) and its correlation part (C_ij: the closure
 //! `aprox2` and the JR collision integrals T_ij). The parts add up to the gap exactly.
 
-use super::compare::{Pairing, same};
-use super::directive::Directive;
-use super::html::{block, text};
-use super::numbers::{repr, span};
-use super::render::{Ctx, FigureInputs, z_span};
-use super::{ReportError, names};
+use super::{number_list, tmpl};
 use crate::quantity::CORRELATION_PARTS;
+use crate::report::compare::{Pairing, same};
+use crate::report::directive::Directive;
+use crate::report::html::block;
+use crate::report::markdown::inline_markup;
+use crate::report::math::inline as tex;
+use crate::report::numbers::{repr, span};
+use crate::report::render::{Ctx, FigureInputs};
+use crate::report::spans::{key_span, z_span};
+use crate::report::{ReportError, names};
 use crate::table::ReducedRow;
+use maud::{Markup, html};
 
 /// MD − theory of one quantity at one α, tagged (kind `mdth`) so that the checker recomputes it.
-fn gap_cells(fig: &FigureInputs, route: &str, md: &ReducedRow, th: f64) -> String {
+fn gap_cells(fig: &FigureInputs, route: &str, md: &ReducedRow, th: f64) -> Markup {
     let p = Pairing {
         source: md.source.clone(),
         quantity: md.quantity.clone(),
@@ -32,7 +37,7 @@ fn gap_cells(fig: &FigureInputs, route: &str, md: &ReducedRow, th: f64) -> Strin
         ("alpha", repr(md.alpha)),
     ];
     let z = (md.value - th) / md.stderr.unwrap_or(f64::NAN);
-    format!("<td>{}</td><td>{}</td>", span("mdth", &attrs, md.value - th, 4), z_span(fig, &p, md.alpha, None, z))
+    html! { td { (span("mdth", &attrs, md.value - th, 4)) } td { (z_span(fig, &p, md.alpha, None, z)) } }
 }
 
 /// The first figure whose tables hold MD `q` and theory `route` `q` at `alpha`.
@@ -47,49 +52,49 @@ fn find<'c>(ctx: &'c Ctx, q: &str, route: &str, alpha: f64) -> Option<(&'c Figur
     })
 }
 
-pub(super) fn decomposition_directive(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> {
-    d.only(0..=0, &["alpha", "route"]).map_err(super::render::tmpl)?;
+pub(super) fn decomposition(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError> {
+    d.only(0..=0, &["alpha", "route"]).map_err(tmpl)?;
     let route = d.opts.get("route").cloned().unwrap_or_else(|| "paper".into());
-    let alphas: Vec<f64> = d
-        .opts
-        .get("alpha")
-        .ok_or_else(|| super::render::tmpl(format!("{}: decomposition needs alpha=a,b,…", d.at())))?
-        .split(',')
-        .map(|x| x.parse::<f64>().map_err(|_| super::render::tmpl(format!("{}: alpha must be a list of numbers", d.at()))))
-        .collect::<Result<_, _>>()?;
+    let alphas = number_list(d, "alpha")?.ok_or_else(|| tmpl(format!("{}: decomposition needs alpha=a,b,…", d.at())))?;
     if !ctx.missing.is_empty() {
-        return Ok(block("<div class=\"missing\">No decomposition: inputs are missing.</div>"));
+        return Ok(block(html! { div.missing { "No decomposition: inputs are missing." } }));
     }
-    let mut rows = String::new();
+    let mut rows = Vec::new();
     for (c, b, m) in CORRELATION_PARTS {
         for &a in &alphas {
             let (Some(fb), Some(fm), Some(fc)) = (find(ctx, b, &route, a), find(ctx, m, &route, a), find(ctx, c, &route, a))
             else {
-                return Err(super::render::tmpl(format!(
+                return Err(tmpl(format!(
                     "{}: no MD and `{route}` rows of {b}, {m} and {c} at α = {a} in the figures' tables",
                     d.at()
                 )));
             };
-            rows += &format!(
-                "<tr><th class=\"l\">{}</th><td class=\"l\">{}</td>{}{}{}</tr>",
-                names::quantity_html(b),
-                super::render::key_span("alpha", a, 2),
-                gap_cells(fb.0, &route, fb.1, fb.2),
-                gap_cells(fm.0, &route, fm.1, fm.2),
-                gap_cells(fc.0, &route, fc.1, fc.2)
-            );
+            rows.push(html! {
+                tr {
+                    th.l { (names::quantity_html(b)) } td.l { (key_span("alpha", a, 2)) }
+                    (gap_cells(fb.0, &route, fb.1, fb.2)) (gap_cells(fm.0, &route, fm.1, fm.2)) (gap_cells(fc.0, &route, fc.1, fc.2))
+                }
+            });
         }
     }
-    Ok(block(&format!(
-        "<table class=\"data decomposition\" id=\"decomposition\"><caption>Each gap MD − theory (route <code>{}</code>) in \
-        B_ij(0), \
-         split by eq. defB into the one-particle part ⟨b_i b_j⟩ (MD against Jenkins–Richman) and the correlation part C_ij = \
-         B_ij(0) − ⟨b_i b_j⟩ (MD, jackknifed as a difference, against the theory's C_ij of eq. cij). The two parts add up to the \
-         gap. z = gap / stderr(MD).</caption><thead><tr><th class=\"l\">B_ij(0)</th><th class=\"l\">α</th><th>gap in \
-         B_ij(0)</th><th>z</th>\
-         <th>one-particle part</th><th>z</th><th>correlation part</th><th>z</th></tr></thead><tbody>{rows}</tbody></table>",
-        text(&route)
-    )))
+    let caption = format!(
+        "Each gap $\\mathrm{{MD}} - \\mathrm{{theory}}$ (route `{route}`) in $B_{{ij}}(0)$, split by eq. `defB` into the one-particle part \
+         $\\langle b_i b_j \\rangle$ (MD against Jenkins–Richman) and the correlation part \
+         $C_{{ij}} = B_{{ij}}(0) - \\langle b_i b_j \\rangle$ (MD, jackknifed as a difference, against the theory's $C_{{ij}}$ \
+         of eq. `cij`). The two parts add up to the gap. $z = \\mathrm{{gap}} / \\mathrm{{stderr}}(\\mathrm{{MD}})$."
+    );
+    Ok(block(html! {
+        table.data.decomposition id="decomposition" {
+            caption { (inline_markup(&caption)) }
+            thead {
+                tr {
+                    th.l { (tex("B_{ij}(0)")) } th.l { (tex(r"\alpha")) } th { "gap in " (tex("B_{ij}(0)")) } th { (tex("z")) }
+                    th { "one-particle part" } th { (tex("z")) } th { "correlation part" } th { (tex("z")) }
+                }
+            }
+            tbody { @for r in &rows { (r) } }
+        }
+    }))
 }
 
 #[cfg(test)]
