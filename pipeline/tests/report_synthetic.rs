@@ -262,6 +262,33 @@ fn claim_of(html: &str, q: &str) -> String {
     tag[v..v + tag[v..].find('"').unwrap()].to_string()
 }
 
+/// Greek letters, sub- and superscript characters and other symbols that stand for typeset
+/// mathematics, where they occur in a page's text outside `<math>`, `<code>`, `<style>` and tags
+/// (attributes included), each with some text around it.
+fn unicode_math_outside_formulas(html: &str) -> Vec<String> {
+    const STAND_INS: &str = "αβγδεζηθλμνξπρστφχψωΔΛΣΩ²³⁴⁻₀₁₂₃₄ᵢⱼ⟨⟩≤≥≈√∞∑∫";
+    let mut text = String::new();
+    let mut rest = html;
+    while let Some(i) = rest.find('<') {
+        text.push_str(&rest[..i]);
+        let skip = ["math", "code", "style", "title"]
+            .iter()
+            .find(|t| rest[i + 1..].starts_with(**t) && rest[i + 1 + t.len()..].starts_with([' ', '>']));
+        let end = match skip {
+            Some(t) => rest[i..].find(&format!("</{t}>")).map(|e| i + e + t.len() + 3),
+            None => rest[i..].find('>').map(|e| i + e + 1),
+        };
+        text.push(' ');
+        rest = &rest[end.unwrap_or(rest.len())..];
+    }
+    text.push_str(rest);
+    let chars: Vec<char> = text.chars().collect();
+    (0..chars.len())
+        .filter(|&k| STAND_INS.contains(chars[k]))
+        .map(|k| chars[k.saturating_sub(30)..(k + 30).min(chars.len())].iter().collect())
+        .collect()
+}
+
 #[test]
 fn synthetic_report_renders_and_passes_its_own_check() {
     let fx = fixture("ok");
@@ -291,6 +318,10 @@ fn synthetic_report_renders_and_passes_its_own_check() {
     );
     assert_eq!(html.matches("src=\"data:image/svg+xml;base64,").count(), 7);
     assert!(!html.contains("{{"));
+    // every equation is typeset: no Unicode stand-in for one in the text outside formulas and code
+    let stand_ins = unicode_math_outside_formulas(html);
+    assert!(stand_ins.is_empty(), "Unicode mathematics outside <math>: {stand_ins:#?}");
+    assert_eq!(unicode_math_outside_formulas("<p>B₂(0) and <code>α</code> <math>α</math></p>").len(), 1);
     let sum = check::check(html, &fx.dir).unwrap_or_else(|e| panic!("{}", e.join("\n")));
     // kept for looking at (not an input of any test)
     let keep = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report-synthetic.html");

@@ -86,6 +86,7 @@ pub mod render;
 pub mod resolve;
 pub mod spec;
 pub mod tables;
+pub mod text;
 pub mod ticks;
 
 use std::path::PathBuf;

@@ -15,57 +15,11 @@ use super::font;
 use super::palette::{self, LineKind, MarkerKind, Rgb, Style};
 use super::resolve::{Figure, Panel, Series};
 use super::spec::LegendPos;
+use super::text::{Level, rich};
 use super::ticks::{Scale, ticks};
 
 /// One laid-out run of a label: its text, offset along the text, shift across it and size.
 type LaidRun = (String, f64, f64, f64);
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Level {
-    Normal,
-    Sub,
-    Sup,
-}
-
-/// Splits `B_{ij}(0)`, `c^{2}`, `c_y` into runs of normal, subscript and superscript text (one
-/// level deep; Unicode sub- and superscript characters need no markup).
-pub fn rich(text: &str) -> Vec<(String, Level)> {
-    let mut out: Vec<(String, Level)> = Vec::new();
-    let mut cur = String::new();
-    let mut it = text.chars().peekable();
-    while let Some(c) = it.next() {
-        let level = match c {
-            '_' => Level::Sub,
-            '^' => Level::Sup,
-            _ => {
-                cur.push(c);
-                continue;
-            }
-        };
-        let mut run = String::new();
-        if it.peek() == Some(&'{') {
-            it.next();
-            for d in it.by_ref() {
-                if d == '}' {
-                    break;
-                }
-                run.push(d);
-            }
-        } else if let Some(d) = it.next() {
-            run.push(d);
-        }
-        if !cur.is_empty() {
-            out.push((std::mem::take(&mut cur), Level::Normal));
-        }
-        if !run.is_empty() {
-            out.push((run, level));
-        }
-    }
-    if !cur.is_empty() {
-        out.push((cur, Level::Normal));
-    }
-    out
-}
 
 /// Scale of the SVG's user units over nominal pixels.
 pub const SVG_SCALE: u32 = 2;
@@ -125,7 +79,9 @@ impl<DB: DrawingBackend> Pen<'_, DB> {
     fn layout(&self, text: &str, size: f64) -> Result<(Vec<LaidRun>, f64), PlotError> {
         let mut out = Vec::new();
         let (mut adv, mut sub_start, mut sub_w) = (0.0, None::<f64>, 0.0f64);
-        for (run, level) in rich(text) {
+        // the configs' texts were checked when their spec was read (`PlotSpec::validate`)
+        let text = super::text::for_plot(text).unwrap_or_else(|_| text.to_string());
+        for (run, level) in rich(&text) {
             let (sz, shift) = match level {
                 Level::Normal => (size, 0.0),
                 Level::Sub => (0.72 * size, 0.26 * size),
@@ -668,17 +624,6 @@ mod tests {
         // Something besides white was drawn, and mostly white remains.
         let ink = px.chunks(3).filter(|p| p != &[255, 255, 255]).count();
         assert!(ink > 10_000 && ink < (w * h / 2) as usize, "{ink}");
-    }
-
-    #[test]
-    fn markup_splits_into_levels() {
-        use Level::*;
-        assert_eq!(rich("B_{ij}(0)"), vec![("B".into(), Normal), ("ij".into(), Sub), ("(0)".into(), Normal)]);
-        assert_eq!(
-            rich("⟨c²c_y^{2}⟩"),
-            vec![("⟨c²c".into(), Normal), ("y".into(), Sub), ("2".into(), Sup), ("⟩".into(), Normal)]
-        );
-        assert_eq!(rich("α"), vec![("α".into(), Normal)]);
     }
 
     #[test]

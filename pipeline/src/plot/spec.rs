@@ -189,6 +189,18 @@ impl PlotSpec {
     // The negated comparisons (`!(a < b)`) deliberately also reject NaN: NaN must fail the checks.
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
     fn validate(&self) -> Result<(), String> {
+        // every text is Markdown with LaTeX that the plot can draw (`super::text`)
+        let mut texts: Vec<(&str, &str)> = vec![("title", &self.title), ("caption", &self.caption)];
+        texts.extend(self.notes.iter().map(|n| ("notes", n.as_str())));
+        for p in &self.panels {
+            texts.push(("y_label", &p.y_label));
+            texts.extend(p.x_label.as_deref().map(|x| ("x_label", x)));
+            texts.extend(p.tag.as_deref().map(|t| ("tag", t)));
+            texts.extend(p.series.iter().map(|s| ("label", s.label())));
+        }
+        for (key, t) in texts {
+            super::text::for_plot(t).map_err(|e| format!("{key}: {e}"))?;
+        }
         if self.panels.is_empty() || self.panels.len() > 2 {
             return Err(format!("panel: {} panels given, allowed 1 or 2", self.panels.len()));
         }

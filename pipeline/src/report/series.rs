@@ -11,6 +11,7 @@ use crate::table::TheoryRow;
 pub struct Model {
     pub th_q: String,
     pub route: String,
+    /// Markdown with LaTeX.
     pub label: String,
 }
 
@@ -57,13 +58,13 @@ fn models_for(theory: &[TheoryRow], th_qs: &[String], alpha: Option<f64>) -> (Ve
             } else if tq.ends_with("_bgk") {
                 format!("BGK {route}")
             } else if tq.ends_with("_eps2") {
-                format!("{route}, ratio expanded to O(ε²)")
+                format!("{route}, ratio expanded to $O(\\varepsilon^2)$")
             } else if th_qs.iter().any(|t| t.ends_with("_bgk")) {
                 format!("JR {route}")
             } else if route == "exact" {
                 route.clone()
             } else {
-                format!("{route}, ratio of the O(ε²) forms")
+                format!("{route}, ratio of the $O(\\varepsilon^2)$ forms")
             };
             models.push(Model { th_q: tq.clone(), route: route.clone(), label });
         }

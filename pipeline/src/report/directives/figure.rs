@@ -16,6 +16,8 @@ pub(super) fn figure(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError
     let fig = ctx.fig(&name, d)?;
     let (title, caption, not_rep) = (fig.spec.title.clone(), fig.spec.caption.clone(), fig.spec.not_reproduced.clone());
     let num = names::figure_number(&name);
+    // the alt text is plain: the title's formulas as Unicode
+    let title = crate::plot::text::plain(&title).unwrap_or(title);
     let panels = fig.spec.panels.len();
     let out = &ctx.opts.figures_out;
     let (svg_p, csv_p, cap_p) =

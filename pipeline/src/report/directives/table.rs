@@ -5,6 +5,7 @@ use super::{name_list, tmpl};
 use crate::report::compare::{self, Comparison, Point, Z_MARK, same};
 use crate::report::directive::Directive;
 use crate::report::html::block;
+use crate::report::markdown::inline_markup;
 use crate::report::math::inline as tex;
 use crate::report::numbers::fixed;
 use crate::report::render::{Ctx, FigureInputs};
@@ -114,7 +115,7 @@ pub(super) fn table(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportError>
                         th.l { (tex(if ps.two_time { "s" } else { r"\alpha" })) }
                         @if !ps.two_time { th { "n" } th { "excl." } }
                         th { (ps.source.to_uppercase()) " (" (names::quantity_html(&ps.quantity)) ")" }
-                        @for m in &ps.models { th colspan="2" { (m.label) } }
+                        @for m in &ps.models { th colspan="2" { (inline_markup(&m.label)) } }
                     }
                     tr {
                         th {}

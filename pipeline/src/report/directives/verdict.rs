@@ -153,7 +153,7 @@ fn verdict_item(
         @if ps.source != "md" { (ps.source.to_uppercase()) " " }
         (names::quantity_html(&ps.quantity)) @if let Some(al) = ps.alpha { (names::at_alpha_html(al)) }
         @if with_figure { " (Fig. " (names::figure_number(&fig.name)) ")" }
-        " against " em { (m.label) } ": " (inline_markup(&significance_text(sc))) "; " (inline_markup(&size_text(sc)))
+        " against " em { (inline_markup(&m.label)) } ": " (inline_markup(&significance_text(sc))) "; " (inline_markup(&size_text(sc)))
         " at " (at_markup(sc.size_at)) "; largest " (tex("|z|")) " = " (worst) " at " (at_markup(sc.worst_at))
         @match c.unscored() { 0 => {}, n => { "; " (n) " point(s) without theory or error bar not scored" } }
         @if let Some(h) = &claim_html { (h) }
@@ -191,7 +191,7 @@ pub(super) fn verdict(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportErro
             let score = c.score(fig.replicates.as_deref(), tol).map_err(|e| ReportError::Input(format!("{}: {e}", d.at())))?;
             let Some(sc) = score else {
                 items.push(html! {
-                    li { (names::quantity_html(&ps.quantity)) " against " em { (m.label) } ": no point with both a theory value and an error bar." }
+                    li { (names::quantity_html(&ps.quantity)) " against " em { (inline_markup(&m.label)) } ": no point with both a theory value and an error bar." }
                 });
                 continue;
             };
