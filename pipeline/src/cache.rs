@@ -82,6 +82,11 @@ fn hash_spec(h: &mut blake3::Hasher, spec: &RunSpec, base_seed: u64, engine_vers
     f(h, "alpha", s.alpha);
     f(h, "shear_rate", s.shear_rate);
     f(h, "initial_temperature", s.initial_temperature);
+    // hashed only when given, so that the keys of isotropic starts are those they always had
+    if let Some(st) = s.initial_stress {
+        f(h, "initial_stress_xy", st.xy);
+        f(h, "initial_stress_yy", st.yy);
+    }
     f(h, "transient_collisions_per_particle", spec.transient_collisions_per_particle);
     f(h, "measure_collisions_per_particle", spec.measure_collisions_per_particle);
     match spec.sample_every {
@@ -302,7 +307,14 @@ mod tests {
     fn spec(alpha: f64) -> RunSpec {
         RunSpec {
             engine: Engine::Edmd,
-            system: SystemParams { n_particles: 500, density: 0.02, alpha, shear_rate: 6.32e-3, initial_temperature: 0.02 },
+            system: SystemParams {
+                n_particles: 500,
+                density: 0.02,
+                alpha,
+                shear_rate: 6.32e-3,
+                initial_temperature: 0.02,
+                initial_stress: None,
+            },
             transient_collisions_per_particle: 50.0,
             measure_collisions_per_particle: 60.0,
             sample_every: SampleEvery::Time(10.0),
@@ -337,11 +349,19 @@ mod tests {
         assert_ne!(k, dsmc, "engine");
         s.collision_rate_factor = 1.0251;
         assert_ne!(dsmc, run_key(&s, 7, 1), "the DSMC collision-rate factor");
+        let stressed = |xy, yy| {
+            let mut s = spec(0.8);
+            s.system.initial_stress = Some(sim::InitialStress { xy, yy });
+            run_key(&s, 7, 1)
+        };
+        assert_ne!(stressed(-0.4, 0.7), stressed(-0.41, 0.7), "the initial P_xy");
+        assert_ne!(stressed(-0.4, 0.7), stressed(-0.4, 0.71), "the initial P_yy");
         for change in [
             |s: &mut RunSpec| s.system.density = 0.03,
             |s: &mut RunSpec| s.system.initial_temperature = 0.03,
             |s: &mut RunSpec| s.transient_collisions_per_particle = 51.0,
             |s: &mut RunSpec| s.measure_collisions_per_particle = 61.0,
+            |s: &mut RunSpec| s.system.initial_stress = Some(sim::InitialStress { xy: -0.4, yy: 0.7 }),
         ] {
             let mut s = spec(0.8);
             change(&mut s);

@@ -19,6 +19,7 @@ pub mod plot;
 pub mod predict;
 pub mod quantity;
 pub mod reduce;
+pub mod relaxation;
 pub mod report;
 pub mod simulate;
 pub mod table;

@@ -127,6 +127,7 @@ pub fn job_for(run: &RunDef, alpha: f64, data: &Path) -> Result<Job, SimulateErr
             alpha,
             shear_rate: run.shear_rate,
             initial_temperature: t_start,
+            initial_stress: None,
         },
         transient_collisions_per_particle: transient_s * BOLTZMANN_COLLISIONS_PER_S,
         measure_collisions_per_particle: run.measure_collisions_per_particle,

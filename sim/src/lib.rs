@@ -16,11 +16,12 @@ pub mod error;
 pub mod memory_hint;
 pub mod observables;
 pub mod params;
+pub mod start;
 pub mod wide;
 
 pub use error::SimError;
 pub use observables::{Homogeneity, MomentSums, Sample, Trajectory, TrajectoryStats};
-pub use params::{Engine, RunSpec, SampleEvery, SystemParams};
+pub use params::{Engine, InitialStress, RunSpec, SampleEvery, SystemParams};
 
 /// Version of the EDMD engine's numerical behaviour. Bump it whenever a
 /// change can alter any number it simulates: it is part of the pipeline's

@@ -38,8 +38,28 @@ pub struct SystemParams {
     pub alpha: f64,
     /// Shear rate a, in units sqrt(T(0)/m)/sigma; flow u = a y e_x.
     pub shear_rate: f64,
-    /// Temperature of the initial Maxwellian (peculiar velocities).
+    /// Temperature of the initial velocities (peculiar), T(0) = sum V^2 / (2N).
     pub initial_temperature: f64,
+    /// The shape of the initial velocity distribution: `None` an isotropic Maxwellian; else a
+    /// Gaussian with this kinetic pressure tensor (a steady state's, so that the shear heating
+    /// starts at its steady value instead of zero).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_stress: Option<InitialStress>,
+}
+
+/// A kinetic pressure tensor in units of n T: P_xx/(nT) = 2 - yy, P_xy/(nT) = xy, P_yy/(nT) = yy
+/// (its trace is 2 n T in two dimensions).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct InitialStress {
+    pub xy: f64,
+    pub yy: f64,
+}
+
+impl InitialStress {
+    /// The velocity covariance <V_i V_j> / T as [xx, xy, yy].
+    pub fn covariance(&self) -> [f64; 3] {
+        [2.0 - self.yy, self.xy, self.yy]
+    }
 }
 
 impl SystemParams {
@@ -75,6 +95,15 @@ impl SystemParams {
         }
         if !(self.initial_temperature.is_finite() && self.initial_temperature > 0.0) {
             return Err(bad("initial_temperature", self.initial_temperature, "a finite number > 0"));
+        }
+        if let Some(st) = self.initial_stress {
+            if !(st.yy > 0.0 && st.yy < 2.0) {
+                return Err(bad("initial_stress.yy", st.yy, "a number in (0, 2): P_yy/(nT), with P_xx/(nT) = 2 - P_yy/(nT) > 0"));
+            }
+            // positive definite: xy^2 < xx yy
+            if !(st.xy.is_finite() && st.xy * st.xy < (2.0 - st.yy) * st.yy) {
+                return Err(bad("initial_stress.xy", st.xy, "|P_xy| < sqrt(P_xx P_yy): a positive definite tensor"));
+            }
         }
         Ok(())
     }

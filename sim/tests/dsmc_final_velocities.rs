@@ -7,7 +7,14 @@ use sim::{Engine, MomentSums, RunSpec, SampleEvery, SystemParams};
 fn final_velocities_are_the_last_samples_state_and_leave_the_run_unchanged() {
     let spec = RunSpec {
         engine: Engine::Dsmc,
-        system: SystemParams { n_particles: 400, density: 0.02, alpha: 0.8, shear_rate: 6.32e-3, initial_temperature: 0.05 },
+        system: SystemParams {
+            n_particles: 400,
+            density: 0.02,
+            alpha: 0.8,
+            shear_rate: 6.32e-3,
+            initial_temperature: 0.05,
+            initial_stress: None,
+        },
         transient_collisions_per_particle: 20.0,
         // a whole number of sampling intervals: the last sample is at the end of the window
         measure_collisions_per_particle: 10.0,

@@ -12,7 +12,14 @@ use sim::{Engine, RunSpec, SampleEvery, SystemParams, Trajectory};
 fn spec(n: usize, alpha: f64, shear: f64, t0: f64, transient: f64, measure: f64, every: SampleEvery) -> RunSpec {
     RunSpec {
         engine: Engine::Dsmc,
-        system: SystemParams { n_particles: n, density: 0.02, alpha, shear_rate: shear, initial_temperature: t0 },
+        system: SystemParams {
+            n_particles: n,
+            density: 0.02,
+            alpha,
+            shear_rate: shear,
+            initial_temperature: t0,
+            initial_stress: None,
+        },
         transient_collisions_per_particle: transient,
         measure_collisions_per_particle: measure,
         sample_every: every,

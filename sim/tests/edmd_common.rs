@@ -16,5 +16,5 @@ pub fn boltzmann_frequency(density: f64, t: f64) -> f64 {
 }
 
 pub fn params(n: usize, density: f64, alpha: f64, a: f64, t0: f64) -> SystemParams {
-    SystemParams { n_particles: n, density, alpha, shear_rate: a, initial_temperature: t0 }
+    SystemParams { n_particles: n, density, alpha, shear_rate: a, initial_temperature: t0, initial_stress: None }
 }

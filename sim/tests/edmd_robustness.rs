@@ -120,7 +120,14 @@ fn time_sampling_hits_the_requested_times() {
 #[cfg_attr(not(host_avx512), ignore = "this CPU lacks the AVX-512 features of sim::wide: nothing to compare")]
 fn wide_and_portable_builds_agree_bit_for_bit() {
     assert!(sim::wide::available(), "built on a CPU with AVX-512, run on one without: rebuild");
-    let params = sim::SystemParams { n_particles: 400, density: 0.05, alpha: 0.85, shear_rate: 0.05, initial_temperature: 1.0 };
+    let params = sim::SystemParams {
+        n_particles: 400,
+        density: 0.05,
+        alpha: 0.85,
+        shear_rate: 0.05,
+        initial_temperature: 1.0,
+        initial_stress: None,
+    };
     let run = |wide: bool| {
         let mut s: System = System::with_config(&params, 5, Config { wide, ..Config::default() }).unwrap();
         s.advance_collisions(40_000).unwrap();

@@ -2,7 +2,7 @@
 //! allocated, or a valid run; never a panic, an abort, a hang or an "internal engine error".
 
 use proptest::prelude::*;
-use sim::{Engine, RunSpec, SampleEvery, SimError, SystemParams};
+use sim::{Engine, InitialStress, RunSpec, SampleEvery, SimError, SystemParams};
 use std::time::{Duration, Instant};
 
 fn spec(engine: Engine, system: SystemParams) -> RunSpec {
@@ -42,7 +42,7 @@ proptest! {
         t0 in any_number(0.1, 2.0),
         edmd in any::<bool>(),
     ) {
-        let system = SystemParams { n_particles: n, density, alpha, shear_rate, initial_temperature: t0 };
+        let system = SystemParams { n_particles: n, density, alpha, shear_rate, initial_temperature: t0, initial_stress: None };
         let valid = system.validate().is_ok();
         // what validate accepts is physically meaningful
         if valid {
@@ -71,8 +71,16 @@ proptest! {
 
 #[test]
 fn the_limits_are_enforced_before_allocation() {
-    let ok = SystemParams { n_particles: 200, density: 0.02, alpha: 0.9, shear_rate: 6.32e-3, initial_temperature: 1.0 };
+    let ok = SystemParams {
+        n_particles: 200,
+        density: 0.02,
+        alpha: 0.9,
+        shear_rate: 6.32e-3,
+        initial_temperature: 1.0,
+        initial_stress: None,
+    };
     assert!(ok.validate().is_ok());
+    assert!(SystemParams { initial_stress: Some(InitialStress { xy: -0.99, yy: 1.0 }), ..ok.clone() }.validate().is_ok());
     for (bad, name) in [
         (SystemParams { density: 0.0, ..ok.clone() }, "density"),
         (SystemParams { density: 0.64, ..ok.clone() }, "density"),
@@ -81,6 +89,11 @@ fn the_limits_are_enforced_before_allocation() {
         (SystemParams { alpha: f64::NAN, ..ok.clone() }, "alpha"),
         (SystemParams { shear_rate: 1e300, ..ok.clone() }, "shear_rate"),
         (SystemParams { initial_temperature: f64::INFINITY, ..ok.clone() }, "initial_temperature"),
+        // a pressure tensor that is not positive definite cannot be a covariance
+        (SystemParams { initial_stress: Some(InitialStress { xy: 0.0, yy: 2.0 }), ..ok.clone() }, "initial_stress.yy"),
+        (SystemParams { initial_stress: Some(InitialStress { xy: 0.0, yy: f64::NAN }), ..ok.clone() }, "initial_stress.yy"),
+        (SystemParams { initial_stress: Some(InitialStress { xy: 1.0, yy: 1.0 }), ..ok.clone() }, "initial_stress.xy"),
+        (SystemParams { initial_stress: Some(InitialStress { xy: f64::NAN, yy: 1.0 }), ..ok.clone() }, "initial_stress.xy"),
     ] {
         // an allocation of 1e11 disks would abort the test process: reaching the assertion is the test
         let e = sim::edmd::System::new(&bad, 1).err().expect("refused");

@@ -9,7 +9,7 @@ use sim::{SimError, SystemParams};
 use std::time::Instant;
 
 fn p(n: usize, density: f64, alpha: f64, a: f64, t0: f64) -> SystemParams {
-    SystemParams { n_particles: n, density, alpha, shear_rate: a, initial_temperature: t0 }
+    SystemParams { n_particles: n, density, alpha, shear_rate: a, initial_temperature: t0, initial_stress: None }
 }
 
 /// The scale of the run lengths (`STRESS_SCALE`, a number in (0, 1e3]).

@@ -75,6 +75,7 @@ fn spec(a: &Args, cpp: f64) -> RunSpec {
             alpha: a.alpha,
             shear_rate: a.shear_rate,
             initial_temperature: 1.0,
+            initial_stress: None,
         },
         transient_collisions_per_particle: 0.5 * cpp,
         measure_collisions_per_particle: 0.5 * cpp,

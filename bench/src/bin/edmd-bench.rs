@@ -174,8 +174,14 @@ fn scan_summary(sizes: &[usize], ns: &[Vec<f64>], probes: &[[f64; 2]], core: &[f
 /// The benchmark's system of n disks after the warm-up, and the temperature it started at.
 fn warmed_up(a: &Args, n: usize) -> Result<(System, f64), sim::SimError> {
     let t_s = if a.shear > 0.0 { start_temperature(a.alpha, a.density, a.shear) } else { 1.0 };
-    let params =
-        SystemParams { n_particles: n, density: a.density, alpha: a.alpha, shear_rate: a.shear, initial_temperature: t_s };
+    let params = SystemParams {
+        n_particles: n,
+        density: a.density,
+        alpha: a.alpha,
+        shear_rate: a.shear,
+        initial_temperature: t_s,
+        initial_stress: None,
+    };
     let config = Config { cell_width: a.cell, wide: !a.portable, rebase_collisions_per_particle: a.rebase };
     let mut sys = System::with_config(&params, a.seed, config)?;
     sys.advance_collisions((a.warmup * n as f64 / 2.0) as u64)?;

@@ -141,6 +141,7 @@ mod tests {
                 alpha,
                 shear_rate: shear,
                 initial_temperature: theory::steady_temperature(alpha, &cond).unwrap(),
+                initial_stress: None,
             },
             transient_collisions_per_particle: 40.0,
             measure_collisions_per_particle: 2.0,

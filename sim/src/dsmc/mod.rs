@@ -50,7 +50,7 @@ use kernel::{
 };
 use rand::rngs::Xoshiro256PlusPlus;
 use rand::{Rng, SeedableRng};
-use rand_distr::{Distribution, Exp1, StandardNormal};
+use rand_distr::{Distribution, Exp1};
 
 /// Drift (a tau) per rebase interval: the speed bounds hold until its end, so
 /// a longer interval loosens them and a shorter one rebases more often.
@@ -104,7 +104,7 @@ fn run_built(
         });
     }
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    let mut gas = Gas::maxwellian(spec, &mut rng);
+    let mut gas = Gas::initial(spec, &mut rng);
     // Two streams (clock; pair and acceptance) so that the serial state
     // updates of the generator overlap in the hot loop.
     let mut streams = Streams { clock: Xoshiro256PlusPlus::seed_from_u64(rng.next_u64()), pair: rng };
@@ -158,24 +158,12 @@ struct Gas {
 }
 
 impl Gas {
-    /// Maxwellian at the initial temperature, zero total momentum, rescaled so
-    /// that the kinetic temperature is exactly `initial_temperature`.
-    fn maxwellian(spec: &RunSpec, rng: &mut Xoshiro256PlusPlus) -> Gas {
+    /// The initial velocities ([`crate::start::velocities`]): zero total momentum, the kinetic
+    /// temperature exactly `initial_temperature`.
+    fn initial(spec: &RunSpec, rng: &mut Xoshiro256PlusPlus) -> Gas {
         let s = &spec.system;
         let n = s.n_particles;
-        let mut w: Vec<[f64; 2]> = (0..n).map(|_| [StandardNormal.sample(rng), StandardNormal.sample(rng)]).collect();
-        let (mx, my) = w.iter().fold((0.0, 0.0), |(a, b), v| (a + v[0], b + v[1]));
-        let (mx, my) = (mx / n as f64, my / n as f64);
-        for v in &mut w {
-            v[0] -= mx;
-            v[1] -= my;
-        }
-        let v2: f64 = w.iter().map(|v| v[0] * v[0] + v[1] * v[1]).sum();
-        let scale = (2.0 * n as f64 * s.initial_temperature / v2).sqrt();
-        for v in &mut w {
-            v[0] *= scale;
-            v[1] *= scale;
-        }
+        let w = crate::start::velocities(n, s.initial_temperature, s.initial_stress, rng);
         let area = n as f64 / s.density;
         let mut gas = Gas {
             bound: vec![0; n],

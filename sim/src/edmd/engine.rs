@@ -176,7 +176,7 @@ impl System {
         let l = params.box_side();
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
         let pos = init::place(n, l, &mut rng)?;
-        let vel = init::maxwellian(n, params.initial_temperature, &mut rng);
+        let vel = crate::start::velocities(n, params.initial_temperature, params.initial_stress, &mut rng);
         Self::from_state(l, params.alpha, params.shear_rate, &pos, &vel, config)
     }
 
@@ -1159,7 +1159,14 @@ mod tests {
     #[test]
     fn one_pass_observables_match_the_direct_sums() {
         for (n, cell_width) in [(300, 5.0), (40, 1.2)] {
-            let params = SystemParams { n_particles: n, density: 0.05, alpha: 0.9, shear_rate: 0.02, initial_temperature: 1.0 };
+            let params = SystemParams {
+                n_particles: n,
+                density: 0.05,
+                alpha: 0.9,
+                shear_rate: 0.02,
+                initial_temperature: 1.0,
+                initial_stress: None,
+            };
             let config = Config { cell_width, ..Config::default() };
             let mut s = System::with_config(&params, 11, config).unwrap();
             s.advance_collisions(5 * n as u64).unwrap();
@@ -1188,7 +1195,14 @@ mod tests {
     /// switched at every step, the trajectory is the same bit for bit.
     #[test]
     fn prefetch_policies_change_nothing() {
-        let params = SystemParams { n_particles: 400, density: 0.02, alpha: 0.9, shear_rate: 0.01, initial_temperature: 0.1 };
+        let params = SystemParams {
+            n_particles: 400,
+            density: 0.02,
+            alpha: 0.9,
+            shear_rate: 0.01,
+            initial_temperature: 0.1,
+            initial_stress: None,
+        };
         let new = |policy| {
             let mut s = System::new(&params, 5).unwrap();
             s.set_prefetch_policy(policy);

@@ -5,7 +5,6 @@ use super::cells::CellGrid;
 use super::geometry::Particle;
 use crate::SimError;
 use rand::RngExt;
-use rand_distr::StandardNormal;
 
 /// Random sequential addition with a cell grid for the overlap test; above
 /// what RSA can reach in `max_attempts`, disks go on randomly chosen sites of a
@@ -89,28 +88,6 @@ fn rsa<R: rand::Rng>(n: usize, l: f64, rng: &mut R, max_attempts: u64) -> Option
         }
     }
     Some(pos)
-}
-
-/// Maxwellian peculiar velocities at `temperature`, shifted to zero total
-/// momentum and rescaled so that the initial temperature is exactly
-/// `temperature` (T = sum V^2 / (2N), m = 1).
-pub fn maxwellian<R: rand::Rng>(n: usize, temperature: f64, rng: &mut R) -> Vec<[f64; 2]> {
-    let mut v: Vec<[f64; 2]> =
-        (0..n).map(|_| [rng.sample::<f64, _>(StandardNormal), rng.sample::<f64, _>(StandardNormal)]).collect();
-    let (mx, my) = v.iter().fold((0.0, 0.0), |(a, b), u| (a + u[0], b + u[1]));
-    let (mx, my) = (mx / n as f64, my / n as f64);
-    let mut e = 0.0;
-    for u in &mut v {
-        u[0] -= mx;
-        u[1] -= my;
-        e += u[0] * u[0] + u[1] * u[1];
-    }
-    let scale = if e > 0.0 { (2.0 * n as f64 * temperature / e).sqrt() } else { 0.0 };
-    for u in &mut v {
-        u[0] *= scale;
-        u[1] *= scale;
-    }
-    v
 }
 
 /// Particles at t = 0 (strain 0, so the sheared frame is the lab frame).
