@@ -58,12 +58,13 @@ pub fn velocities<R: rand::Rng>(n: usize, temperature: f64, stress: Option<Initi
 }
 
 /// The Cholesky factor [l00, l10, l11] of the symmetric 2x2 matrix [xx, xy, yy]; None unless
-/// positive definite.
+/// positive definite beyond round-off (the centred velocities of N = 2 span one direction, and
+/// their covariance is singular up to a rounding error of either sign).
 fn cholesky([xx, xy, yy]: [f64; 3]) -> Option<[f64; 3]> {
     let a = xx.sqrt();
     let b = xy / a;
     let c2 = yy - b * b;
-    (xx > 0.0 && c2 > 0.0).then(|| [a, b, c2.sqrt()])
+    (xx > 0.0 && c2 > 1e-12 * yy).then(|| [a, b, c2.sqrt()])
 }
 
 #[cfg(test)]
@@ -90,17 +91,43 @@ mod tests {
     #[test]
     fn a_stressed_start_has_the_pressure_tensor_exactly() {
         let st = InitialStress { xy: -0.46, yy: 0.66 };
+        // the paper's scale, and a temperature far below it (the singularity test is relative)
+        for t in [1e-9, 0.014] {
+            let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(7);
+            let v = velocities(2000, t, Some(st), &mut rng);
+            let (m, c) = moments(&v);
+            assert!(m[0].abs() < 1e-15 && m[1].abs() < 1e-15, "zero momentum: {m:?}");
+            let want = st.covariance().map(|x| t * x);
+            for k in 0..3 {
+                assert!((c[k] / want[k] - 1.0).abs() < 1e-12, "T = {t}, element {k}: {} against {}", c[k], want[k]);
+            }
+        }
         let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(7);
         let v = velocities(2000, 0.014, Some(st), &mut rng);
-        let (m, c) = moments(&v);
-        assert!(m[0].abs() < 1e-15 && m[1].abs() < 1e-15, "zero momentum: {m:?}");
         let want = st.covariance().map(|x| 0.014 * x);
-        for k in 0..3 {
-            assert!((c[k] - want[k]).abs() < 1e-14, "element {k}: {} against {}", c[k], want[k]);
-        }
-        // the same normal deviates as the isotropic start: the two are a linear map apart
+        // the same normal deviates as the isotropic start, mapped by lower-triangular factors with
+        // positive diagonals: x keeps its sign, and y keeps the part not explained by x
         let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(7);
         let iso = velocities(2000, 0.014, None, &mut rng);
         assert!(iso.iter().zip(&v).all(|(a, b)| (a[0] > 0.0) == (b[0] > 0.0)), "x keeps its sign (L00 > 0)");
+        let (m, c) = moments(&iso);
+        let slope = c[1] / c[0];
+        let resid = |u: &[f64; 2], k: f64| u[1] - m[1] - k * (u[0] - m[0]);
+        let k_new = want[1] / want[0];
+        let agree = iso.iter().zip(&v).filter(|(a, b)| (resid(a, slope) > 0.0) == (resid(b, k_new) > 0.0)).count();
+        assert_eq!(agree, v.len(), "y's own part keeps its sign (L11 > 0)");
+    }
+
+    /// Two disks have centred velocities along one line: no covariance to reshape, so the start
+    /// is isotropic, finite and at the temperature asked for.
+    #[test]
+    fn two_disks_fall_back_to_an_isotropic_start() {
+        for seed in 0..200 {
+            let mut rng = rand::rngs::Xoshiro256PlusPlus::seed_from_u64(seed);
+            let v = velocities(2, 0.5, Some(InitialStress { xy: -0.3, yy: 0.8 }), &mut rng);
+            let (_, c) = moments(&v);
+            assert!(v.iter().flatten().all(|x| x.is_finite()), "seed {seed}: {v:?}");
+            assert!(((c[0] + c[2]) / 2.0 / 0.5 - 1.0).abs() < 1e-12, "seed {seed}: {c:?}");
+        }
     }
 }
