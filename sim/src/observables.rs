@@ -137,3 +137,36 @@ pub struct Trajectory {
     pub samples: Vec<Sample>,
     pub stats: TrajectoryStats,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every total is the sum of its monomial, each written out here from the velocity
+    /// components directly; and the totals obey the identities between them.
+    #[test]
+    fn the_totals_are_the_sums_of_their_monomials() {
+        let v: Vec<(f64, f64)> =
+            (0..37).map(|k| (((k * 7919) % 97) as f64 / 31.0 - 1.5, ((k * 104_729) % 89) as f64 / 23.0 - 1.9)).collect();
+        let m = MomentSums::from_velocities(v.iter().copied());
+        let sum = |f: &dyn Fn(f64, f64) -> f64| v.iter().map(|&(x, y)| f(x, y)).sum::<f64>();
+        let want = [
+            v.len() as f64,
+            sum(&|x, y| x.powi(2) + y.powi(2)),
+            sum(&|x, y| x * y),
+            sum(&|_, y| y.powi(2)),
+            sum(&|x, _| x.powi(2)),
+            sum(&|x, y| x.powi(4) + 2.0 * x.powi(2) * y.powi(2) + y.powi(4)),
+            sum(&|x, y| x.powi(2) * y.powi(2) + y.powi(4)),
+            sum(&|x, y| x.powi(2) * y.powi(2)),
+            sum(&|x, y| x * y.powi(3)),
+            sum(&|_, y| y.powi(4)),
+            sum(&|x, y| x.powi(3) * y + x * y.powi(3)),
+        ];
+        for (k, (got, want)) in m.to_array().iter().zip(want).enumerate() {
+            assert!((got - want).abs() <= 1e-12 * want.abs().max(1.0), "{}: {got} against {want}", MomentSums::NAMES[k]);
+        }
+        assert!((m.v2 - m.vx2 - m.vy2).abs() < 1e-12 && (m.v2vy2 - m.vx2vy2 - m.vy4).abs() < 1e-12);
+        assert_eq!(MomentSums::from_array(m.to_array()), m);
+    }
+}
