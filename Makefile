@@ -136,14 +136,15 @@ clippy:
 # mutants.out/ (caught.txt, missed.txt, timeout.txt, unviable.txt).
 TOOLS ?= $(HOME)/.cache/usf-repro/tools
 MUTANTS_VERSION := 27.1.0
-# a target directory of its own: mutated builds never replace the stage binaries or hold the
-# main build's lock, and a crate's tests build only its dependencies (no polars)
-MUTANTS_TARGET_DIR ?= $(HOME)/.cache/usf-repro/mutants-target
+# CARGO_TARGET_DIR is unset: cargo-mutants then builds inside each of its copies of the tree (one
+# per job of -j N), so mutated builds never replace the stage binaries or hold the main build's
+# lock, and parallel jobs do not overwrite each other's test binaries (with one shared target
+# directory they did: a job could test another job's mutant)
 MUTANTS_FILES ?= theory/src/**/*.rs stats/src/**/*.rs sim/src/edmd/collision.rs sim/src/edmd/geometry.rs \
     sim/src/observables.rs sim/src/params.rs sim/src/dsmc/*.rs
 mutants:
 	@test -x $(TOOLS)/bin/cargo-mutants || $(CARGO) install --locked cargo-mutants --version $(MUTANTS_VERSION) --root $(TOOLS)
-	PATH="$(TOOLS)/bin:$$PATH" CARGO_TARGET_DIR=$(MUTANTS_TARGET_DIR) \
+	PATH="$(TOOLS)/bin:$$PATH" env -u CARGO_TARGET_DIR \
 	    $(CARGO) mutants $(foreach f,$(MUTANTS_FILES),-f '$(f)') $(MUTANTS_FLAGS)
 
 # Skipped, not failed, where rustfmt is not installed (a toolchain without

@@ -179,6 +179,12 @@ mod tests {
         assert_eq!(lemire_index64(0, 10, lemire_threshold64(10)), None);
         assert_eq!(lemire_index(u32::MAX, 10, lemire_threshold(10)), Some(9));
         assert_eq!(lemire_index(0, 10, lemire_threshold(10)), None);
+        // the boundary: a low product word equal to the threshold is kept (2^32 mod 3 = 1, and
+        // 0xAAAAAAAB is the inverse of 3 mod 2^32: 3 x 0xAAAAAAAB = 2 x 2^32 + 1)
+        assert_eq!(lemire_threshold(3), 1);
+        assert_eq!(lemire_index(0xAAAA_AAAB, 3, 1), Some(2));
+        assert_eq!(lemire_threshold64(3), 1);
+        assert_eq!(lemire_index64(0xAAAA_AAAA_AAAA_AAAB, 3, 1), Some(2));
     }
 
     #[test]
