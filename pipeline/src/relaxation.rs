@@ -78,7 +78,11 @@ pub struct Approach {
 /// `grid` (units of s at the start temperature) and averages. Independent of the thread count.
 pub fn measure(setup: &Setup, start: Start, grid: &[f64], trajectories: u64, seed: u64) -> Result<Approach, String> {
     let (t_start, stress, _) = start_state(setup, start).map_err(|e| e.to_string())?;
-    let t_theory = start_state(setup, Start::Maxwellian).map_err(|e| e.to_string())?.0;
+    // the theory's temperature, which every start is measured against
+    let t_theory = match start {
+        Start::Measured { temperature_ratio, .. } => t_start / temperature_ratio,
+        _ => t_start,
+    };
     let params = SystemParams {
         n_particles: setup.n_particles,
         density: setup.density,

@@ -58,6 +58,10 @@ struct Args {
     png: Option<PathBuf>,
 }
 
+/// The paper's system.
+const DENSITY: f64 = 0.02;
+const SHEAR_RATE: f64 = 6.32e-3;
+
 fn main() -> std::process::ExitCode {
     pipeline::cli::run_main(run)
 }
@@ -66,6 +70,7 @@ struct Result1 {
     alpha: f64,
     relax: f64,
     /// From a Maxwellian, from the theory's steady state, from the measured plateau.
+    starts: [Start; 3],
     runs: [Approach; 3],
     plateau: f64,
 }
@@ -91,7 +96,7 @@ fn run() -> Result<()> {
         .collect::<Result<_>>()?;
     let mut results = Vec::new();
     for &alpha in &alphas {
-        let setup = Setup { n_particles: args.n, density: 0.02, shear_rate: 6.32e-3, alpha };
+        let setup = Setup { n_particles: args.n, density: DENSITY, shear_rate: SHEAR_RATE, alpha };
         let (_, _, relax) = start_state(&setup, Start::Steady).map_err(|e| anyhow::anyhow!("alpha {alpha}: {e}"))?;
         let points = (args.relaxation_times * args.per_relaxation_time as f64).round() as usize;
         let grid: Vec<f64> = (0..=points).map(|k| k as f64 * args.relaxation_times * relax / points as f64).collect();
@@ -111,7 +116,13 @@ fn run() -> Result<()> {
             "relaxation: alpha {alpha}: 1/lambda_2 = {relax:.2} s, plateau T/T_start {plateau:.4}, {measured:?} ({:.0} s)",
             started.elapsed().as_secs_f64()
         );
-        results.push(Result1 { alpha, relax, runs: [old, new, pre], plateau });
+        results.push(Result1 {
+            alpha,
+            relax,
+            starts: [Start::Maxwellian, Start::Steady, measured],
+            runs: [old, new, pre],
+            plateau,
+        });
     }
     let mut csv = String::from("alpha,start,s,s_lambda2,T_over_Tstart,stderr,Pxy_over_nT,Pxy_stderr\n");
     let mut sum = String::from(
@@ -120,7 +131,7 @@ fn run() -> Result<()> {
          transient_needed_2se\n",
     );
     for r in &results {
-        for (start, a) in ["maxwellian", "steady", "measured"].into_iter().zip(&r.runs) {
+        for (start, a) in r.starts.iter().map(|s| s.name()).zip(&r.runs) {
             for (k, &s) in a.s.iter().enumerate() {
                 let (t, te) = a.temperature[k];
                 let (p, pe) = a.shear_stress[k];
@@ -136,7 +147,7 @@ fn run() -> Result<()> {
             // a window-mean bias of T below the allowed fraction of its standard error
             let dev: Vec<(f64, f64, f64)> = rel.iter().map(|&(x, t, e)| (x, t - 1.0, e)).collect();
             let (amp, amp_se) = relaxation::tail_amplitude(&dev, 1.0).unwrap_or((f64::NAN, f64::NAN));
-            let chi = pipeline::units::enskog_chi(pipeline::units::packing_fraction(0.02));
+            let chi = pipeline::units::enskog_chi(pipeline::units::packing_fraction(DENSITY));
             let window = args.window_cpp / (pipeline::units::BOLTZMANN_COLLISIONS_PER_S * chi) / r.relax;
             let limit = args.bias_fraction * args.t_stderr;
             let need = relaxation::transient_for(amp, window, limit);

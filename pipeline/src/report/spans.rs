@@ -116,6 +116,35 @@ pub fn md_reldiff_span(path: &str, a: &ReducedRow, b: &ReducedRow) -> Markup {
     html! { @if rel > 0.0 { "+" } (span("mdrel", &attrs, rel, 1)) " %" }
 }
 
+/// Where a relative difference of two theory values comes from: each value's table, the
+/// quantity, the two routes, alpha and (two-time curves) each value's s.
+pub struct RelAt<'a> {
+    pub table: &'a Path,
+    pub reftable: &'a Path,
+    pub q: &'a str,
+    pub src: &'a str,
+    pub reference: &'a str,
+    pub alpha: f64,
+    pub s: Option<(f64, f64)>,
+}
+
+/// 100 (a/b − 1) of two theory values, tagged so that the checker recomputes it from the tables.
+pub fn reldiff_span(at: RelAt, rel: f64, dp: usize) -> Markup {
+    let mut a = vec![
+        ("table", at.table.display().to_string()),
+        ("reftable", at.reftable.display().to_string()),
+        ("q", at.q.to_string()),
+        ("src", at.src.to_string()),
+        ("ref", at.reference.to_string()),
+        ("alpha", repr(at.alpha)),
+    ];
+    if let Some((s, refs)) = at.s {
+        a.push(("s", repr(s)));
+        a.push(("refs", repr(refs)));
+    }
+    span("reldiff", &a, rel, dp)
+}
+
 /// A table cell of a z-score, coloured by whether |z| reaches [`super::compare::Z_MARK`]; a dash without one.
 pub fn z_cell(z: Option<Markup>, value: Option<f64>) -> Markup {
     match (z, value) {

@@ -5,9 +5,9 @@ use super::tmpl;
 use crate::report::ReportError;
 use crate::report::compare::{self, Pairing, same};
 use crate::report::directive::Directive;
-use crate::report::numbers::{decimals_for_stderr, repr, span};
+use crate::report::numbers::decimals_for_stderr;
 use crate::report::render::{Ctx, FigureInputs};
-use crate::report::spans::{ThAt, md_span, th_span, z_span};
+use crate::report::spans::{RelAt, ThAt, md_span, reldiff_span, th_span, z_span};
 use crate::table::ReducedRow;
 use maud::html;
 
@@ -124,19 +124,8 @@ pub(super) fn reldiff(ctx: &mut Ctx, d: &Directive) -> Result<String, ReportErro
         return not_found(ctx, d);
     };
     let rel = 100.0 * (va / vb - 1.0);
-    let mut at = vec![
-        ("table", fa.theory_path.display().to_string()),
-        ("reftable", fb.theory_path.display().to_string()),
-        ("q", q.to_string()),
-        ("src", a.to_string()),
-        ("ref", b.to_string()),
-        ("alpha", repr(alpha)),
-    ];
-    if let (Some(sa), Some(sb)) = (sa, sb) {
-        at.push(("s", repr(sa)));
-        at.push(("refs", repr(sb)));
-    }
-    let sp = span("reldiff", &at, rel, dp);
+    let at = RelAt { table: &fa.theory_path, reftable: &fb.theory_path, q, src: a, reference: b, alpha, s: sa.zip(sb) };
+    let sp = reldiff_span(at, rel, dp);
     Ok(html! { @if rel > 0.0 { "+" } (sp) " %" }.into_string())
 }
 

@@ -7,9 +7,9 @@ use crate::report::compare::{self, Pairing, same};
 use crate::report::directive::Directive;
 use crate::report::html::block;
 use crate::report::math::inline as tex;
-use crate::report::numbers::{fixed, repr, span};
+use crate::report::numbers::fixed;
 use crate::report::render::{Ctx, FigureInputs};
-use crate::report::spans::{ThAt, key_span, md_cells, th_span, z_cell, z_span};
+use crate::report::spans::{RelAt, ThAt, key_span, md_cells, reldiff_span, th_span, z_cell, z_span};
 use crate::report::{ReportError, names};
 use crate::table::{ReducedRow, TheoryRow};
 use maud::{Markup, html};
@@ -25,18 +25,7 @@ fn row(
 ) -> Option<Markup> {
     let va = compare::curve(theory, a, q, alpha)?.at(s)?;
     let vb = compare::curve(theory, b, q, alpha)?.at(s)?;
-    let mut at = vec![
-        ("table", fig.theory_path.display().to_string()),
-        ("reftable", fig.theory_path.display().to_string()),
-        ("q", q.to_string()),
-        ("src", a.to_string()),
-        ("ref", b.to_string()),
-        ("alpha", repr(alpha)),
-    ];
-    if let Some(s) = s {
-        at.push(("s", repr(s)));
-        at.push(("refs", repr(s)));
-    }
+    let at = RelAt { table: &fig.theory_path, reftable: &fig.theory_path, q, src: a, reference: b, alpha, s: s.map(|s| (s, s)) };
     let z_under = |m: &ReducedRow, route: &str, th: f64| {
         let p = Pairing {
             source: m.source.clone(),
@@ -54,7 +43,7 @@ fn row(
             td.l { @match s { Some(s) => (key_span("s", s, 2)), None => (key_span("alpha", alpha, 2)) } }
             td { (th_span(&fig.theory_path, ThAt { route: a, q, alpha, s }, true, va, 4)) }
             td { (th_span(&fig.theory_path, ThAt { route: b, q, alpha, s }, true, vb, 4)) }
-            td { (span("reldiff", &at, 100.0 * (va / vb - 1.0), 1)) }
+            td { (reldiff_span(at, 100.0 * (va / vb - 1.0), 1)) }
             @match md {
                 Some(m) => { (md_cells(fig, m)) (z_under(m, a, va)) (z_under(m, b, vb)) },
                 None => { td { "—" } td { "—" } td { "—" } }
