@@ -117,6 +117,14 @@ pub const MAX_PACKING_FRACTION: f64 = 0.5;
 /// steady state's velocities and times leave the range where f64 event times are exact enough.
 pub const MAX_SHEAR_RATE: f64 = 1e6;
 
+/// The smallest box the EDMD engine's cell grid fits in: 4 cells per side (each periodic image of
+/// a neighbour pair unique), each at least sqrt(5)/2 wide (a touching pair at strain 1/2 stays in
+/// the 3x3 block), with the grid's own 1e-12 relative margin.
+pub const EDMD_MIN_BOX_SIDE: f64 = 4.0 * crate::edmd::cells::MIN_CELL_XI * (1.0 + 1e-12);
+/// [`EDMD_MIN_BOX_SIDE`] as the allowed range of an error.
+pub(crate) const EDMD_MIN_BOX_SIDE_ALLOWED: &str =
+    "sqrt(n_particles / density) of at least 4.48 (sigma) for the edmd engine (4 cells of width sqrt(5)/2)";
+
 /// `value` in Rust's shortest round-trip form (1e300, not 301 digits).
 fn bad(name: &'static str, value: impl std::fmt::Debug, allowed: &'static str) -> SimError {
     SimError::InvalidParameter { name, value: format!("{value:?}"), allowed }
@@ -170,6 +178,13 @@ impl RunSpec {
         }
         if self.engine == Engine::Edmd && self.collision_rate_factor != 1.0 {
             return Err(bad("collision_rate_factor", self.collision_rate_factor, "exactly 1 for the edmd engine"));
+        }
+        if self.engine == Engine::Edmd && !(self.system.box_side() >= EDMD_MIN_BOX_SIDE) {
+            return Err(SimError::InvalidParameter {
+                name: "n_particles / density",
+                value: format!("box side {}", self.system.box_side()),
+                allowed: EDMD_MIN_BOX_SIDE_ALLOWED,
+            });
         }
         Ok(())
     }

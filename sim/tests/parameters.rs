@@ -43,7 +43,8 @@ proptest! {
         edmd in any::<bool>(),
     ) {
         let system = SystemParams { n_particles: n, density, alpha, shear_rate, initial_temperature: t0, initial_stress: None };
-        let valid = system.validate().is_ok();
+        let engine = if edmd { Engine::Edmd } else { Engine::Dsmc };
+        let valid = spec(engine, system.clone()).validate().is_ok();
         // what validate accepts is physically meaningful
         if valid {
             prop_assert!((2..=sim::params::MAX_PARTICLES).contains(&n));
@@ -51,8 +52,9 @@ proptest! {
             prop_assert!(
                 alpha > 0.0 && alpha <= 1.0 && shear_rate.is_finite() && shear_rate >= 0.0 && t0.is_finite() && t0 > 0.0
             );
+            // the EDMD cell grid: 4 cells of width sqrt(5)/2 (touching pairs at strain 1/2) per side
+            prop_assert!(!edmd || system.box_side() >= 4.0 * 5f64.sqrt() / 2.0);
         }
-        let engine = if edmd { Engine::Edmd } else { Engine::Dsmc };
         let start = Instant::now();
         let result = sim::run_trajectory(&spec(engine, system.clone()), 7, &|_| {});
         prop_assert!(start.elapsed() < Duration::from_secs(20), "took {:?}", start.elapsed());
@@ -101,4 +103,28 @@ fn the_limits_are_enforced_before_allocation() {
     }
     let cfg = sim::edmd::Config { cell_width: f64::NAN, ..Default::default() };
     assert!(matches!(sim::edmd::System::with_config(&ok, 1, cfg), Err(SimError::InvalidParameter { name: "cell_width", .. })));
+}
+
+/// The EDMD box minimum is checked with the parameters, at its edge: the smallest box the cell
+/// grid accepts passes `validate` and runs, a box one part in 1e9 smaller is refused by both,
+/// and DSMC (no positions) runs in it.
+#[test]
+fn the_edmd_box_minimum_is_a_parameter_check_at_its_edge() {
+    let side = sim::params::EDMD_MIN_BOX_SIDE;
+    let system = |side: f64| SystemParams {
+        n_particles: 4,
+        density: 4.0 / (side * side),
+        alpha: 0.9,
+        shear_rate: 0.0,
+        initial_temperature: 1.0,
+        initial_stress: None,
+    };
+    let fits = spec(Engine::Edmd, system(side * (1.0 + 1e-9)));
+    assert!(fits.validate().is_ok());
+    assert!(sim::run_trajectory(&fits, 1, &|_| {}).is_ok());
+    let small = spec(Engine::Edmd, system(side * (1.0 - 1e-9)));
+    for e in [small.validate().err(), sim::run_trajectory(&small, 1, &|_| {}).err()] {
+        assert!(matches!(&e, Some(SimError::InvalidParameter { name: "n_particles / density", .. })), "{e:?}");
+    }
+    assert!(sim::run_trajectory(&spec(Engine::Dsmc, system(side * (1.0 - 1e-9))), 1, &|_| {}).is_ok());
 }

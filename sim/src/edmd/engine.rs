@@ -197,7 +197,7 @@ impl System {
         let mut grid = CellGrid::new(l, config.cell_width, n, PARTICLE_NONE).ok_or(SimError::InvalidParameter {
             name: "n_particles / density",
             value: format!("box side {l}"),
-            allowed: "a box side of at least 4.48 sigma (4 cells of width sqrt(5)/2)",
+            allowed: crate::params::EDMD_MIN_BOX_SIDE_ALLOWED,
         })?;
         for (k, p) in init::particles(positions, velocities).into_iter().enumerate() {
             *grid.item_mut(k) = p;
