@@ -105,10 +105,28 @@ pub fn run_key(spec: &RunSpec, base_seed: u64, engine_version: u32) -> RunKey {
 /// [`run_key`] of a run that also stores each trajectory's final velocities: a directory of its
 /// own, so a trajectory cached without them is never taken for one with them.
 pub fn run_key_with_outputs(spec: &RunSpec, base_seed: u64, engine_version: u32, final_velocities: bool) -> RunKey {
+    run_key_started(spec, base_seed, engine_version, final_velocities, None)
+}
+
+/// [`run_key_with_outputs`] of a run whose start is measured by a pre-run (its key and the number
+/// of its trajectories averaged) instead of the start in `spec`: the measured start is a function
+/// of those, so the key is known before the pre-run has run.
+pub fn run_key_started(
+    spec: &RunSpec,
+    base_seed: u64,
+    engine_version: u32,
+    final_velocities: bool,
+    measured_start: Option<(&RunKey, u64)>,
+) -> RunKey {
     let mut h = blake3::Hasher::new();
     hash_spec(&mut h, spec, base_seed, engine_version);
     if final_velocities {
         h.update(b"\0final_velocities\0");
+    }
+    if let Some((prerun, trajectories)) = measured_start {
+        h.update(b"\0start measured by\0");
+        h.update(prerun.0.as_bytes());
+        h.update(&trajectories.to_le_bytes());
     }
     let hex = h.finalize().to_hex();
     let engine = match spec.engine {
@@ -191,6 +209,10 @@ pub struct ManifestInfo {
     /// Sampling interval in s (at the predicted steady temperature).
     pub sample_every_s: f64,
     pub created_by: String,
+    /// The run key of the pre-run whose steady state the trajectories start from (absent: the
+    /// start in `spec` is the theory's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start_measured_by: Option<String>,
 }
 
 impl Manifest {
@@ -426,6 +448,7 @@ mod tests {
                 relaxation_time_s: 2.0,
                 sample_every_s: 0.5,
                 created_by: "test".into(),
+                start_measured_by: None,
             },
         };
         ensure_manifest(&d, &m).unwrap();

@@ -34,6 +34,14 @@
 //!                                     # run's rows in a figure are the `measured`
 //!                                     # theory route (B_ij(0), C_ij) fed by them;
 //!                                     # no max_lag_s
+//! start = "measured"                  # optional, default "maxwellian": an isotropic
+//!                                     # Maxwellian at the theory's T_s / chi^2;
+//!                                     # "measured": a Gaussian with the T and kinetic
+//!                                     # pressure tensor a pre-run measures (the
+//!                                     # three keys below, required then, else absent)
+//! prerun_trajectories = 8             # [1, 1000], from the Maxwellian start
+//! prerun_transient_relaxation_times = 6  # [0, 100], in units of 1/lambda_2
+//! prerun_collisions_per_particle = 50 # the pre-run's window, (0, 1e5]
 //!
 //! [runs.<name>.paper]                 # optional: any of the keys above
 //! [runs.<name>.quick]                 # (except paper/quick) overriding the
@@ -101,7 +109,7 @@ mod tests;
 pub use error::{ConfigError, MAX_CONFIG_BYTES, key_at, parse_toml, parse_toml_str, read_config_text};
 pub use figure::{FigureConfig, ReducedSpec, TheorySpec, TimeAxis};
 pub use grid::{GridSpec, RangeSpec, linspace};
-pub use runs::{RunDef, RunsFile};
+pub use runs::{PreRunDef, RunDef, RunsFile, StartDef};
 
 use serde::Deserialize;
 use std::path::{Path, PathBuf};

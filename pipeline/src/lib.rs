@@ -17,6 +17,7 @@ pub mod cli;
 pub mod config;
 pub mod plot;
 pub mod predict;
+pub mod prerun;
 pub mod quantity;
 pub mod reduce;
 pub mod relaxation;

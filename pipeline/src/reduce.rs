@@ -116,6 +116,31 @@ pub struct Excluded {
     pub ratio: f64,
 }
 
+/// The window drifts of several jobs taken together: if every transient was long enough, each z
+/// is a standard normal deviate (Student's t over its trajectories), so their mean is 0 within
+/// 1/sqrt(jobs) and their chi-square follows the law of `jobs` degrees of freedom.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriftSummary {
+    pub jobs: usize,
+    pub mean_z: f64,
+    /// Jobs whose first half is colder than the second (z < 0).
+    pub negative: usize,
+    pub significance: stats::verdict::Significance,
+}
+
+/// [`DriftSummary`] of jobs given as (drift z, trajectories used); an error without a job or
+/// with a job of fewer than 2 trajectories.
+pub fn drift_summary(jobs: &[(f64, usize)]) -> Result<DriftSummary, stats::StatsError> {
+    let (z, groups): (Vec<f64>, Vec<usize>) = jobs.iter().copied().unzip();
+    let significance = stats::verdict::independent_points(&z, &groups)?;
+    Ok(DriftSummary {
+        jobs: z.len(),
+        mean_z: z.iter().sum::<f64>() / z.len() as f64,
+        negative: z.iter().filter(|&&x| x < 0.0).count(),
+        significance,
+    })
+}
+
 /// Everything reduced from one (run, alpha).
 #[derive(Debug, Clone, Serialize)]
 pub struct JobReduction {
@@ -480,4 +505,21 @@ pub fn replicate_rows_for(spec: &ReducedSpec, r: &JobReduction) -> Vec<Replicate
 /// The B pairs stats computes, by paper name (for consistency tests).
 pub fn stats_pair_names() -> Vec<&'static str> {
     B_PAIRS.iter().map(|p| p.2).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Against numbers worked by hand: z = (+1, -1, +2, 0) with many trajectories each gives a
+    /// mean of 0.5, one negative, and chi^2 = 1 + 1 + 4 + 0 = 6 on 4, whose survival function is
+    /// e^{-3} (1 + 3) = 0.19915 (chi^2 with 4 degrees of freedom: e^{-x/2} (1 + x/2)).
+    #[test]
+    fn the_drift_summary_of_stationary_looking_jobs() {
+        let d = drift_summary(&[(1.0, 100_000), (-1.0, 100_000), (2.0, 100_000), (0.0, 100_000)]).unwrap();
+        assert_eq!((d.jobs, d.mean_z, d.negative), (4, 0.5, 1));
+        assert!((d.significance.chi2 - 6.0).abs() < 1e-3, "{}", d.significance.chi2);
+        assert!((d.significance.p_value - 4.0 * (-3f64).exp()).abs() < 1e-3, "{}", d.significance.p_value);
+        assert!(drift_summary(&[]).is_err() && drift_summary(&[(1.0, 1)]).is_err());
+    }
 }

@@ -16,13 +16,19 @@
 //! collisions per particle per unit s, which holds for every chi because
 //! both the relaxation and the collisions speed up by chi. Whether it was
 //! enough is measured by `reduce` (first versus second half of the window).
+//!
+//! With `start = "measured"`, a run's trajectories start instead from the steady state that a
+//! short pre-run (from the Maxwellian start; a cached job of its own) measures ([`crate::prerun`]):
+//! [`plan`] gives each such job its pre-run, `simulate` runs the pending pre-runs first, and
+//! [`resolve_start`] sets the job's start from them. The run key hashes the pre-run's key, so
+//! it is known before the pre-run has run.
 
 use crate::cache::{
-    self, CacheError, Manifest, ManifestInfo, RunKey, Shard, TrajectoryState, run_dir, run_key_with_outputs, trajectory_path,
+    self, CacheError, Manifest, ManifestInfo, RunKey, Shard, TrajectoryState, run_dir, run_key_started, trajectory_path,
     trajectory_seed, velocities_path,
 };
 use crate::claim::{ClaimOutcome, claim_path, try_claim};
-use crate::config::RunDef;
+use crate::config::{RunDef, StartDef};
 use crate::trajectory_io::{TrajectoryId, read_trajectory, read_velocities, write_trajectory, write_velocities};
 use crate::units::{BOLTZMANN_COLLISIONS_PER_S, enskog_chi, packing_fraction, time_from_s};
 use rayon::prelude::*;
@@ -54,6 +60,8 @@ pub enum SimulateError {
     UnknownRunKey { key: String, known: usize },
     #[error(transparent)]
     Cache(#[from] CacheError),
+    #[error(transparent)]
+    PreRun(#[from] crate::prerun::PreRunError),
 }
 
 /// Errors that stop [`execute`] (engine failures do not: see there).
@@ -63,6 +71,8 @@ pub enum ExecuteError {
     Cache(#[from] CacheError),
     #[error(transparent)]
     Table(#[from] crate::table::TableError),
+    #[error("run {0}: its start is measured by a pre-run that has not been read (resolve_start comes first)")]
+    Unresolved(String),
 }
 
 /// One (run, alpha): the engine's spec, its cache key and directory.
@@ -78,6 +88,24 @@ pub struct Job {
     pub manifest: Manifest,
     /// Each trajectory also stores its final velocities ([`cache::velocities_path`]).
     pub final_velocities: bool,
+    pub start: JobStart,
+}
+
+/// Where a job's initial velocities come from.
+#[derive(Debug, Clone)]
+pub enum JobStart {
+    /// The Maxwellian at the theory's temperature in the spec.
+    Maxwellian,
+    /// The steady state its pre-run (a job of its own) measures; `resolved` once
+    /// [`resolve_start`] has set the spec's start from it. The run key is the same either way.
+    Measured { prerun: Box<Job>, resolved: bool },
+}
+
+impl JobStart {
+    /// Is the spec's start final (what the trajectories start from)?
+    pub fn is_resolved(&self) -> bool {
+        !matches!(self, JobStart::Measured { resolved: false, .. })
+    }
 }
 
 impl Job {
@@ -107,18 +135,72 @@ pub fn rate_enhancement(run: &RunDef) -> f64 {
     }
 }
 
-/// Resolves `run` at `alpha` into the spec handed to the engine.
+/// Resolves `run` at `alpha` into the spec handed to the engine. With `start = "measured"`,
+/// the job carries its pre-run, and its spec's start is set by [`resolve_start`].
 pub fn job_for(run: &RunDef, alpha: f64, data: &Path) -> Result<Job, SimulateError> {
+    let size = JobSize {
+        base_seed: run.base_seed,
+        transient_relaxation_times: run.transient_relaxation_times,
+        measure_collisions_per_particle: run.measure_collisions_per_particle,
+        trajectories: run.trajectories,
+        final_velocities: run.final_velocities,
+    };
+    let StartDef::Measured(pre) = run.start else {
+        return maxwellian_job(run, &run.name, alpha, size, None, data);
+    };
+    let prerun_size = JobSize {
+        base_seed: prerun_seed(run.base_seed),
+        transient_relaxation_times: pre.transient_relaxation_times,
+        measure_collisions_per_particle: pre.measure_collisions_per_particle,
+        trajectories: pre.trajectories,
+        final_velocities: false,
+    };
+    let prerun = maxwellian_job(run, &format!("{} (pre-run)", run.name), alpha, prerun_size, None, data)?;
+    let mut job = maxwellian_job(run, &run.name, alpha, size, Some((&prerun.key, prerun.trajectories)), data)?;
+    job.manifest.info.start_measured_by = Some(prerun.key.0.clone());
+    job.start = JobStart::Measured { prerun: Box::new(prerun), resolved: false };
+    Ok(job)
+}
+
+/// The base seed of a run's pre-run: a hash of the run's, so that no pre-run trajectory shares
+/// a seed (hence initial positions and random stream) with a trajectory of the run.
+pub fn prerun_seed(base_seed: u64) -> u64 {
+    let mut h = blake3::Hasher::new();
+    h.update(b"usf-repro pre-run seed v1\0");
+    h.update(&base_seed.to_le_bytes());
+    u64::from_le_bytes(h.finalize().as_bytes()[..8].try_into().expect("32-byte hash"))
+}
+
+/// What differs between a run's job and its pre-run's.
+#[derive(Debug, Clone, Copy)]
+struct JobSize {
+    base_seed: u64,
+    transient_relaxation_times: f64,
+    measure_collisions_per_particle: f64,
+    trajectories: usize,
+    final_velocities: bool,
+}
+
+/// The job of `run` at `alpha` started from the Maxwellian at the theory's temperature; keyed
+/// with `measured_start` (pre-run key and trajectories) when its start will be measured instead.
+fn maxwellian_job(
+    run: &RunDef,
+    name: &str,
+    alpha: f64,
+    size: JobSize,
+    measured_start: Option<(&RunKey, u64)>,
+    data: &Path,
+) -> Result<Job, SimulateError> {
     let cond = Conditions { density: run.density, shear_rate: run.shear_rate };
-    let terr = |source| SimulateError::Theory { run: run.name.clone(), alpha, source };
+    let terr = |source| SimulateError::Theory { run: name.to_string(), alpha, source };
     let t_boltzmann = theory::steady_temperature(alpha, &cond).map_err(terr)?;
     let chi = rate_enhancement(run);
     let t_start = t_boltzmann / (chi * chi);
     let lambda2 = theory::evaluate(Route::Exact, alpha, Quantity::lambda2, None, &cond)
         .map_err(terr)?
-        .ok_or_else(|| SimulateError::NoTheory { run: run.name.clone(), alpha, what: "lambda2" })?;
+        .ok_or_else(|| SimulateError::NoTheory { run: name.to_string(), alpha, what: "lambda2" })?;
     let relaxation_s = 1.0 / lambda2;
-    let transient_s = run.transient_relaxation_times * relaxation_s;
+    let transient_s = size.transient_relaxation_times * relaxation_s;
     let spec = RunSpec {
         engine: run.engine,
         system: SystemParams {
@@ -130,45 +212,88 @@ pub fn job_for(run: &RunDef, alpha: f64, data: &Path) -> Result<Job, SimulateErr
             initial_stress: None,
         },
         transient_collisions_per_particle: transient_s * BOLTZMANN_COLLISIONS_PER_S,
-        measure_collisions_per_particle: run.measure_collisions_per_particle,
-        // s = t v_s n sigma, with the measured clock chi faster than the
-        // Boltzmann one per unit t at the same T: the interval is set at the
-        // predicted T_s so that the samples are sample_every_s apart in s.
-        sample_every: SampleEvery::Time(time_from_s(run.sample_every_s, t_start, run.density)),
+        measure_collisions_per_particle: size.measure_collisions_per_particle,
+        sample_every: sample_interval(run.sample_every_s, t_start, run.density),
         collision_rate_factor: match run.engine {
             Engine::Edmd => 1.0,
             Engine::Dsmc => run.collision_rate_factor,
         },
     };
-    spec.validate().map_err(|source| SimulateError::Spec { run: run.name.clone(), alpha, source })?;
-    let key = run_key_with_outputs(&spec, run.base_seed, spec.engine.version(), run.final_velocities);
+    spec.validate().map_err(|source| SimulateError::Spec { run: name.to_string(), alpha, source })?;
+    let key = run_key_started(&spec, size.base_seed, spec.engine.version(), size.final_velocities, measured_start);
     let manifest = Manifest {
         key: key.clone(),
         engine_version: spec.engine.version(),
         seed_scheme: cache::SEED_SCHEME,
-        base_seed: run.base_seed,
+        base_seed: size.base_seed,
         spec: spec.clone(),
         info: ManifestInfo {
-            run: run.name.clone(),
+            run: name.to_string(),
             profile: run.profile.name().to_string(),
             transient_s,
-            transient_relaxation_times: run.transient_relaxation_times,
+            transient_relaxation_times: size.transient_relaxation_times,
             relaxation_time_s: relaxation_s,
             sample_every_s: run.sample_every_s,
             created_by: format!("usf-repro pipeline {}", env!("CARGO_PKG_VERSION")),
+            start_measured_by: None,
         },
     };
     Ok(Job {
-        run: run.name.clone(),
+        run: name.to_string(),
         alpha,
         spec,
-        base_seed: run.base_seed,
+        base_seed: size.base_seed,
         dir: run_dir(data, &key),
         key,
-        trajectories: run.trajectories as u64,
+        trajectories: size.trajectories as u64,
         manifest,
-        final_velocities: run.final_velocities,
+        final_velocities: size.final_velocities,
+        start: JobStart::Maxwellian,
     })
+}
+
+/// The sampling interval in units of t: s = t v_s n sigma, with the measured clock chi faster
+/// than the Boltzmann one per unit t at the same T, so the interval is set at the start's
+/// temperature, for the samples to be `sample_every_s` apart in s.
+fn sample_interval(sample_every_s: f64, temperature: f64, density: f64) -> SampleEvery {
+    SampleEvery::Time(time_from_s(sample_every_s, temperature, density))
+}
+
+/// Sets the start of a `start = "measured"` job from its pre-run, which must be complete: the
+/// temperature and kinetic pressure tensor it measured, and the sampling interval at that
+/// temperature. Nothing to do for other jobs or when already set.
+pub fn resolve_start(job: &mut Job) -> Result<(), SimulateError> {
+    let JobStart::Measured { prerun, resolved } = &mut job.start else { return Ok(()) };
+    if *resolved {
+        return Ok(());
+    }
+    let m = crate::prerun::measure(prerun, &job.run)?;
+    let spec = &mut job.spec;
+    spec.system.initial_temperature = m.temperature;
+    spec.system.initial_stress = Some(m.stress);
+    spec.sample_every = sample_interval(job.manifest.info.sample_every_s, m.temperature, spec.system.density);
+    spec.validate().map_err(|source| SimulateError::Spec { run: job.run.clone(), alpha: job.alpha, source })?;
+    job.manifest.spec = spec.clone();
+    *resolved = true;
+    Ok(())
+}
+
+/// [`resolve_start`] for every job.
+pub fn resolve_starts(jobs: &mut [Job]) -> Result<(), SimulateError> {
+    jobs.iter_mut().try_for_each(resolve_start)
+}
+
+/// The pre-runs that `jobs` still need (each once, in job order), as jobs of their own.
+pub fn pending_preruns(jobs: &[Job]) -> Vec<Job> {
+    let mut out: Vec<Job> = Vec::new();
+    for j in jobs {
+        if let JobStart::Measured { prerun, resolved: false } = &j.start
+            && !out.iter().any(|p| p.key == prerun.key)
+        {
+            out.push((**prerun).clone());
+        }
+    }
+    out
 }
 
 /// Every job of `runs`, in run then alpha order.
@@ -184,11 +309,13 @@ pub fn plan(runs: &[RunDef], data: &Path) -> Result<Vec<Job>, SimulateError> {
 
 /// Keeps only the jobs whose run key (directory name under `<data>/runs/`) is in `keys`; a key
 /// that names no job of the plan is an error.
+/// A pre-run's key selects the pre-run as a job of its own.
 pub fn select_run_keys(jobs: Vec<Job>, keys: &[String]) -> Result<Vec<Job>, SimulateError> {
-    if let Some(k) = keys.iter().find(|k| !jobs.iter().any(|j| &j.key.0 == *k)) {
-        return Err(SimulateError::UnknownRunKey { key: k.clone(), known: jobs.len() });
+    let all: Vec<Job> = pending_preruns(&jobs).into_iter().chain(jobs).collect();
+    if let Some(k) = keys.iter().find(|k| !all.iter().any(|j| &j.key.0 == *k)) {
+        return Err(SimulateError::UnknownRunKey { key: k.clone(), known: all.len() });
     }
-    Ok(jobs.into_iter().filter(|j| keys.contains(&j.key.0)).collect())
+    Ok(all.into_iter().filter(|j| keys.contains(&j.key.0)).collect())
 }
 
 /// What a workflow engine schedules from (`simulate --plan-json`): every job with its size, and the
@@ -222,6 +349,8 @@ pub struct PlanJob {
     pub trajectories: u64,
     pub collisions_per_trajectory: f64,
     pub dir: PathBuf,
+    /// Run keys of the jobs that must be complete first (a measured start's pre-run).
+    pub after: Vec<String>,
 }
 
 /// The plan of `jobs` for the figures `chosen` (whose runs `jobs` resolve).
@@ -235,19 +364,21 @@ pub fn workflow_plan(profile: &str, chosen: &[&crate::config::FigureConfig], job
             reduced: f.reduced.is_some(),
         })
         .collect();
-    let jobs = jobs
-        .iter()
-        .map(|j| PlanJob {
-            key: j.key.0.clone(),
-            run: j.run.clone(),
-            alpha: j.alpha,
-            engine: j.spec.engine,
-            n_particles: j.spec.system.n_particles,
-            trajectories: j.trajectories,
-            collisions_per_trajectory: j.collisions_per_trajectory(),
-            dir: j.dir.clone(),
-        })
-        .collect();
+    let plan_job = |j: &Job| PlanJob {
+        key: j.key.0.clone(),
+        run: j.run.clone(),
+        alpha: j.alpha,
+        engine: j.spec.engine,
+        n_particles: j.spec.system.n_particles,
+        trajectories: j.trajectories,
+        collisions_per_trajectory: j.collisions_per_trajectory(),
+        dir: j.dir.clone(),
+        after: match &j.start {
+            JobStart::Measured { prerun, .. } => vec![prerun.key.0.clone()],
+            JobStart::Maxwellian => Vec::new(),
+        },
+    };
+    let jobs = pending_preruns(jobs).iter().chain(jobs).map(plan_job).collect();
     WorkflowPlan { profile: profile.to_string(), figures, jobs }
 }
 
@@ -396,6 +527,9 @@ fn set_aside(file: &Path, stamp: u64) -> Result<PathBuf, ExecuteError> {
 pub fn prepare_run_dirs(jobs: &[Job], tasks: &[Task]) -> Result<(), ExecuteError> {
     for (j, job) in jobs.iter().enumerate() {
         let has_work = tasks.iter().any(|t| t.job == j);
+        if !job.start.is_resolved() && (has_work || job.dir.is_dir()) {
+            return Err(ExecuteError::Unresolved(job.key.0.clone()));
+        }
         if has_work || job.dir.is_dir() {
             cache::ensure_manifest(&job.dir, &job.manifest)?;
         }
@@ -536,7 +670,14 @@ mod tests {
             max_lag_s: None,
             collision_rate_factor: 1.0,
             final_velocities: false,
+            start: StartDef::Maxwellian,
         }
+    }
+
+    fn measured(r: &RunDef) -> RunDef {
+        let pre =
+            crate::config::PreRunDef { trajectories: 3, transient_relaxation_times: 6.0, measure_collisions_per_particle: 20.0 };
+        RunDef { start: StartDef::Measured(pre), ..r.clone() }
     }
 
     fn key(r: &RunDef, alpha: f64) -> RunKey {
@@ -618,6 +759,101 @@ mod tests {
         let l2 = theory::evaluate(Route::Exact, 0.8, Quantity::lambda2, None, &cond).unwrap().unwrap();
         assert!(l2 > 0.0);
         assert!((j.spec.transient_collisions_per_particle - 5.0 / l2 * BOLTZMANN_COLLISIONS_PER_S).abs() < 1e-9);
+    }
+
+    /// The measured start's key: its own (not the Maxwellian run's), following every setting of
+    /// the pre-run; the pre-run is a run of its own with seeds of its own.
+    #[test]
+    fn a_measured_start_is_keyed_by_its_pre_run() {
+        let m = measured(&run());
+        let job = job_for(&m, 0.8, Path::new("data")).unwrap();
+        let JobStart::Measured { prerun, resolved: false } = &job.start else { panic!("{:?}", job.start) };
+        assert_ne!(job.key, key(&run(), 0.8));
+        assert_eq!(
+            prerun.key,
+            key(
+                &RunDef {
+                    base_seed: prerun_seed(3),
+                    transient_relaxation_times: 6.0,
+                    measure_collisions_per_particle: 20.0,
+                    ..run()
+                },
+                0.8
+            )
+        );
+        assert_ne!(prerun_seed(3), 3);
+        assert_eq!(job.manifest.info.start_measured_by.as_deref(), Some(prerun.key.0.as_str()));
+        for edit in [
+            (|p: &mut crate::config::PreRunDef| p.trajectories = 4) as fn(&mut crate::config::PreRunDef),
+            |p| p.transient_relaxation_times = 5.0,
+            |p| p.measure_collisions_per_particle = 30.0,
+        ] {
+            let StartDef::Measured(mut pre) = m.start else { unreachable!() };
+            edit(&mut pre);
+            assert_ne!(key(&RunDef { start: StartDef::Measured(pre), ..m.clone() }, 0.8), job.key, "{pre:?}");
+        }
+        // the workflow plan lists the pre-run once, before the jobs that wait for it
+        let jobs = plan(&[m.clone()], Path::new("data")).unwrap();
+        let wp = workflow_plan("quick", &[], &jobs);
+        assert_eq!(wp.jobs.len(), 4);
+        assert!(wp.jobs[..2].iter().all(|j| j.after.is_empty() && j.run == "scan (pre-run)"));
+        assert_eq!(wp.jobs[2].after, vec![wp.jobs[0].key.clone()]);
+    }
+
+    /// A measured start end to end on a small system: the pre-run's trajectories, then the job's
+    /// spec set from them (the same key, a start that is their window mean), and the refusals
+    /// before that.
+    #[test]
+    fn a_measured_start_runs_its_pre_run_then_starts_from_it() {
+        let d = std::env::temp_dir().join(format!("usf-measured-start-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        let small = RunDef {
+            n_particles: 60,
+            alpha: vec![0.8],
+            measure_collisions_per_particle: 10.0,
+            trajectories: 2,
+            ..measured(&run())
+        };
+        let mut jobs = plan(&[small], &d).unwrap();
+        assert!(matches!(
+            resolve_start(&mut jobs[0]),
+            Err(SimulateError::PreRun(crate::prerun::PreRunError::Incomplete { index: 0, .. }))
+        ));
+        let (tasks, _) = pending_tasks(&jobs, Shard::ALL);
+        assert!(
+            matches!(execute(&jobs, &tasks, &Silent), Err(ExecuteError::Unresolved(_))),
+            "a job is never run from its placeholder start"
+        );
+        let preruns = pending_preruns(&jobs);
+        assert_eq!(preruns.len(), 1);
+        let (pre_tasks, _) = pending_tasks(&preruns, Shard::ALL);
+        assert_eq!(execute(&preruns, &pre_tasks, &Silent).unwrap().written, 3);
+        let key = jobs[0].key.clone();
+        resolve_starts(&mut jobs).unwrap();
+        assert_eq!(jobs[0].key, key, "the key does not depend on the measured values");
+        assert!(pending_preruns(&jobs).is_empty());
+        let read: Vec<sim::Trajectory> =
+            (0..3).map(|i| crate::trajectory_io::read_trajectory(&trajectory_path(&preruns[0].dir, i)).unwrap().0).collect();
+        let m = crate::prerun::measured_start(&read).unwrap();
+        let spec = &jobs[0].spec;
+        assert_eq!((spec.system.initial_temperature, spec.system.initial_stress), (m.temperature, Some(m.stress)));
+        // the steady state of a sheared gas: P_xy < 0, P_yy < nT (Sec. IV), T near the theory's
+        assert!(m.stress.xy < -0.05 && m.stress.yy < 1.0, "{m:?}");
+        let t_theory = preruns[0].spec.system.initial_temperature;
+        assert!((m.temperature / t_theory - 1.0).abs() < 0.15, "{} vs {t_theory}", m.temperature);
+        let dt = |s: &RunSpec| match s.sample_every {
+            SampleEvery::Time(dt) => dt,
+            SampleEvery::CollisionsPerParticle(_) => unreachable!(),
+        };
+        assert!(
+            (dt(spec) / dt(&preruns[0].spec) - (t_theory / m.temperature).sqrt()).abs() < 1e-12,
+            "interval at the measured T"
+        );
+        assert_eq!(jobs[0].manifest.spec, *spec);
+        let (tasks, _) = pending_tasks(&jobs, Shard::ALL);
+        assert_eq!(execute(&jobs, &tasks, &Silent).unwrap().written, 2);
+        assert_eq!(cache::read_manifest(&jobs[0].dir).unwrap().spec, *spec);
+        std::fs::remove_dir_all(&d).unwrap();
     }
 
     #[test]

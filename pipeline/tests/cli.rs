@@ -578,3 +578,67 @@ fn plan_json_lists_the_jobs_and_run_selects_one_job_and_shard() {
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("--run dsmc-n200-alpha0.5000-0000000000000000: no job of the plan"), "{err}");
 }
+
+/// A measured start through the binaries: the plan lists the pre-run before the job that waits
+/// for it; a shard of the job runs the whole pre-run first; `reduce` refuses a run whose pre-run
+/// is gone, naming it, and reads the run once it is back.
+#[test]
+fn a_measured_start_runs_its_pre_run_first_whatever_the_shard() {
+    let d = Scratch::new("measured-start");
+    tiny_figures(&d);
+    let runs = TINY_RUNS.replacen(
+        "sample_every_s = 0.5\n",
+        "sample_every_s = 0.5\nstart = \"measured\"\nprerun_trajectories = 2\nprerun_transient_relaxation_times = 4\n\
+         prerun_collisions_per_particle = 20\n",
+        1,
+    );
+    std::fs::write(d.path("figs/runs.toml"), runs).unwrap();
+    let common = ["--figures-dir", "figs", "--profile", "quick", "--data", "data"];
+    let mut a = common.to_vec();
+    a.extend(["--plan-json", "--figures", "fig1"]);
+    let out = run(SIMULATE, &a, &d.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let plan: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let jobs = plan["jobs"].as_array().unwrap();
+    assert_eq!(jobs.len(), 4, "two pre-runs, two jobs");
+    let key = |j: &serde_json::Value| j["key"].as_str().unwrap().to_string();
+    let (pre, main) = (key(&jobs[0]), key(&jobs[2]));
+    assert_eq!(jobs[0]["run"], "scan (pre-run)");
+    assert_eq!(jobs[2]["after"], serde_json::json!([pre]));
+    let fig1: Vec<String> = plan["figures"][0]["jobs"].as_array().unwrap().iter().map(|k| k.as_str().unwrap().into()).collect();
+    assert_eq!(fig1, [main.clone(), key(&jobs[3])], "a figure reads the runs, not their pre-runs");
+
+    let mut s = common.to_vec();
+    s.extend(["--figures", "fig1", "--run", &main, "--shard", "2/2", "--threads", "1"]);
+    let out = run(SIMULATE, &s, &d.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let names = |k: &str| -> Vec<String> {
+        let dir = d.path("data/runs").join(k);
+        let mut v: Vec<String> = std::fs::read_dir(dir).map_or(Vec::new(), |r| {
+            r.map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).filter(|n| n.ends_with(".parquet")).collect()
+        });
+        v.sort();
+        v
+    };
+    assert_eq!(names(&pre), ["traj-00000.parquet", "traj-00001.parquet"], "the whole pre-run");
+    assert_eq!(names(&main), ["traj-00001.parquet", "traj-00003.parquet"], "the job's shard only");
+    let manifest = std::fs::read_to_string(d.path("data/runs").join(&main).join("manifest.toml")).unwrap();
+    assert!(
+        manifest.contains(&format!("start_measured_by = \"{pre}\"")) && manifest.contains("[spec.system.initial_stress]"),
+        "{manifest}"
+    );
+
+    // the rest, then reduce; without the pre-run, reduce names it
+    let mut s = common.to_vec();
+    s.extend(["--figures", "fig1", "--threads", "2"]);
+    assert!(run(SIMULATE, &s, &d.0).status.success());
+    std::fs::rename(d.path("data/runs").join(&pre), d.path("aside")).unwrap();
+    let r = ["--figures-dir", "figs", "--profile", "quick", "--data", "data", "--figures", "fig1", "--out", "reduced"];
+    let out = run(REDUCE, &r, &d.0);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains(&format!("the pre-run {pre}")) && err.contains("not simulated yet"), "{err}");
+    std::fs::rename(d.path("aside"), d.path("data/runs").join(&pre)).unwrap();
+    let out = run(REDUCE, &r, &d.0);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}

@@ -105,12 +105,12 @@ fn the_limits_are_enforced_before_allocation() {
     assert!(matches!(sim::edmd::System::with_config(&ok, 1, cfg), Err(SimError::InvalidParameter { name: "cell_width", .. })));
 }
 
-/// The EDMD box minimum is checked with the parameters, at its edge: the smallest box the cell
-/// grid accepts passes `validate` and runs, a box one part in 1e9 smaller is refused by both,
-/// and DSMC (no positions) runs in it.
+/// The EDMD box minimum is checked with the parameters, at its edge: `validate` and the engine's
+/// cell grid agree on each side of 4 sqrt(5)/2 (4 cells of the width a touching pair needs at
+/// strain 1/2), within and beyond the grid's 1e-12 margin, and DSMC (no positions) runs below it.
 #[test]
 fn the_edmd_box_minimum_is_a_parameter_check_at_its_edge() {
-    let side = sim::params::EDMD_MIN_BOX_SIDE;
+    let side = 2.0 * 5f64.sqrt();
     let system = |side: f64| SystemParams {
         n_particles: 4,
         density: 4.0 / (side * side),
@@ -119,12 +119,80 @@ fn the_edmd_box_minimum_is_a_parameter_check_at_its_edge() {
         initial_temperature: 1.0,
         initial_stress: None,
     };
-    let fits = spec(Engine::Edmd, system(side * (1.0 + 1e-9)));
-    assert!(fits.validate().is_ok());
-    assert!(sim::run_trajectory(&fits, 1, &|_| {}).is_ok());
-    let small = spec(Engine::Edmd, system(side * (1.0 - 1e-9)));
-    for e in [small.validate().err(), sim::run_trajectory(&small, 1, &|_| {}).err()] {
-        assert!(matches!(&e, Some(SimError::InvalidParameter { name: "n_particles / density", .. })), "{e:?}");
+    for (relative, fits) in [(-1e-9, false), (-5e-13, false), (5e-13, false), (2e-12, true), (1e-9, true)] {
+        let s = spec(Engine::Edmd, system(side * (1.0 + relative)));
+        assert_eq!(s.validate().is_ok(), fits, "{relative}");
+        match sim::run_trajectory(&s, 1, &|_| {}) {
+            Ok(_) => assert!(fits, "{relative}"),
+            Err(e) => assert!(!fits && matches!(e, SimError::InvalidParameter { name: "n_particles / density", .. }), "{e}"),
+        }
     }
+    assert!((sim::params::EDMD_MIN_BOX_SIDE / side - 1.0 - 1e-12).abs() < 1e-15);
     assert!(sim::run_trajectory(&spec(Engine::Dsmc, system(side * (1.0 - 1e-9))), 1, &|_| {}).is_ok());
+}
+
+/// Each range of `SystemParams` and `RunSpec` at its edge: the last value allowed passes, the
+/// first one refused is refused with the parameter's name.
+#[test]
+fn every_range_is_enforced_at_its_edge() {
+    let ok = spec(
+        Engine::Dsmc,
+        SystemParams {
+            n_particles: 50,
+            density: 0.02,
+            alpha: 0.9,
+            shear_rate: 0.0,
+            initial_temperature: 1.0,
+            initial_stress: None,
+        },
+    );
+    assert!(ok.validate().is_ok());
+    let with_system = |edit: &dyn Fn(&mut SystemParams)| {
+        let mut s = ok.clone();
+        edit(&mut s.system);
+        s
+    };
+    let stress = |xy: f64, yy: f64| with_system(&move |s| s.initial_stress = Some(InitialStress { xy, yy }));
+    // xx yy = 1.5 x 0.5 = 0.75: |xy| = 0.86 is inside (0.7396), 0.87 outside (0.7569)
+    let allowed = [
+        with_system(&|s| s.alpha = 1.0),
+        with_system(&|s| s.alpha = 1e-300),
+        with_system(&|s| s.initial_temperature = 1e-300),
+        stress(0.86, 0.5),
+        stress(-0.86, 0.5),
+        stress(0.0, 1e-300),
+        RunSpec { transient_collisions_per_particle: 0.0, ..ok.clone() },
+        RunSpec { measure_collisions_per_particle: 1e-300, ..ok.clone() },
+        RunSpec { sample_every: SampleEvery::Time(1e-300), ..ok.clone() },
+        RunSpec { collision_rate_factor: 1e-300, ..ok.clone() },
+    ];
+    for s in &allowed {
+        assert!(s.validate().is_ok(), "{s:?}");
+    }
+    let refused = [
+        (with_system(&|s| s.alpha = 0.0), "alpha"),
+        (with_system(&|s| s.initial_temperature = 0.0), "initial_temperature"),
+        (stress(0.0, 0.0), "initial_stress.yy"),
+        (stress(0.87, 0.5), "initial_stress.xy"),
+        (stress(-0.87, 0.5), "initial_stress.xy"),
+        (RunSpec { transient_collisions_per_particle: -1e-300, ..ok.clone() }, "transient_collisions_per_particle"),
+        (RunSpec { transient_collisions_per_particle: f64::INFINITY, ..ok.clone() }, "transient_collisions_per_particle"),
+        (RunSpec { measure_collisions_per_particle: 0.0, ..ok.clone() }, "measure_collisions_per_particle"),
+        (RunSpec { measure_collisions_per_particle: f64::INFINITY, ..ok.clone() }, "measure_collisions_per_particle"),
+        (RunSpec { sample_every: SampleEvery::Time(0.0), ..ok.clone() }, "sample_every"),
+        (RunSpec { sample_every: SampleEvery::CollisionsPerParticle(f64::INFINITY), ..ok.clone() }, "sample_every"),
+        (RunSpec { collision_rate_factor: 0.0, ..ok.clone() }, "collision_rate_factor"),
+        (RunSpec { collision_rate_factor: f64::INFINITY, ..ok.clone() }, "collision_rate_factor"),
+    ];
+    for (s, name) in &refused {
+        let e = s.validate().err();
+        assert!(matches!(&e, Some(SimError::InvalidParameter { name: n, .. }) if n == name), "{s:?}: {e:?}");
+    }
+}
+
+/// The start's covariance against its definition: <V_x^2> + <V_y^2> = 2T (the trace of P/(nT)
+/// is d = 2), so <V_x^2>/T = 2 - P_yy/(nT); typed in for one tensor.
+#[test]
+fn the_start_covariance_has_the_trace_of_the_temperature() {
+    assert_eq!(InitialStress { xy: -0.25, yy: 0.75 }.covariance(), [1.25, -0.25, 0.75]);
 }

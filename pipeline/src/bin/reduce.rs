@@ -68,9 +68,10 @@ fn run() -> Result<()> {
                 if spec.alpha.as_ref().is_some_and(|a| !a.contains(&alpha)) {
                     continue;
                 }
-                let job = simulate::job_for(&run, alpha, &args.sel.data)?;
+                let mut job = simulate::job_for(&run, alpha, &args.sel.data)?;
                 let k = (job.key.0.clone(), spec.homogeneity_threshold.to_bits());
                 if !cache.contains_key(&k) {
+                    simulate::resolve_start(&mut job)?;
                     let r = reduce::reduce_job(&job, &run, spec.homogeneity_threshold, args.allow_partial)?;
                     report(&r);
                     cache.insert(k.clone(), r);
@@ -119,6 +120,20 @@ fn run() -> Result<()> {
     }
     for l in lines {
         eprintln!("{l}");
+    }
+    let drifts: Vec<(f64, usize)> = cache.values().map(|r| (r.transient.z, r.used as usize)).collect();
+    if let Ok(d) = reduce::drift_summary(&drifts) {
+        eprintln!(
+            "reduce: window drift over {} jobs: mean z = {:+.2} (+- {:.2} if stationary), {} of them negative; chi2 = {:.1} on {} \
+             (p = {:.2})",
+            d.jobs,
+            d.mean_z,
+            1.0 / (d.jobs as f64).sqrt(),
+            d.negative,
+            d.significance.chi2,
+            d.jobs,
+            d.significance.p_value
+        );
     }
     Ok(())
 }

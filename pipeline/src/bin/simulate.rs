@@ -17,7 +17,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use pipeline::cache::Shard;
 use pipeline::cli::{Selection, init_threads};
 use pipeline::config::Figures;
-use pipeline::simulate::{self, Progress};
+use pipeline::simulate::{self, Job, JobStart, Progress};
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::Instant;
@@ -151,8 +151,31 @@ fn run() -> Result<()> {
     if !args.run.is_empty() {
         jobs = simulate::select_run_keys(jobs, &args.run)?;
     }
+    let what = format!(
+        "profile {}, figures {}",
+        args.sel.profile.name(),
+        chosen.iter().map(|f| f.name.as_str()).collect::<Vec<_>>().join(",")
+    );
+    // a measured start needs the whole of its pre-run, whatever the shard
+    let preruns = simulate::pending_preruns(&jobs);
+    if !preruns.is_empty() && !args.dry_run {
+        simulate_jobs(&args, &preruns, Shard::ALL, &format!("{what}, the pre-runs of measured starts"))?;
+    }
+    for job in &mut jobs {
+        match simulate::resolve_start(job) {
+            Ok(()) => {}
+            // the plan of a dry run shows the start as pending
+            Err(_) if args.dry_run => {}
+            Err(e) => return Err(e.into()),
+        }
+    }
+    simulate_jobs(&args, &jobs, args.shard, &what)
+}
+
+/// Verifies the cache of `jobs`, prints the plan and runs what is missing of `shard`.
+fn simulate_jobs(args: &Args, jobs: &[Job], shard: Shard, what: &str) -> Result<()> {
     if !args.dry_run {
-        for q in simulate::verify_cached(&jobs, args.shard)? {
+        for q in simulate::verify_cached(jobs, shard)? {
             eprintln!(
                 "simulate: {}: {}; moved aside to {}, simulating it again",
                 q.path.display(),
@@ -161,31 +184,31 @@ fn run() -> Result<()> {
             );
         }
     }
-    let (tasks, summary) = simulate::pending_tasks(&jobs, args.shard);
+    let (tasks, summary) = simulate::pending_tasks(jobs, shard);
 
     eprintln!(
-        "simulate: profile {}, figures {}, shard {}/{}: {} runs x alphas = {} jobs; trajectories: {} cached, {} failed earlier, \
-        {} to run{}",
-        args.sel.profile.name(),
-        chosen.iter().map(|f| f.name.as_str()).collect::<Vec<_>>().join(","),
-        args.shard.k,
-        args.shard.m,
-        runs.len(),
+        "simulate: {what}, shard {}/{}: {} jobs; trajectories: {} cached, {} failed earlier, {} to run{}",
+        shard.k,
+        shard.m,
         jobs.len(),
         summary.done,
         summary.failed,
         summary.pending,
         if summary.other_shards > 0 { format!(", {} in other shards", summary.other_shards) } else { String::new() }
     );
-    for j in &jobs {
+    for j in jobs {
         let i = &j.manifest.info;
+        let start = match &j.start {
+            JobStart::Measured { resolved: true, .. } => format!("T_start {:.5} measured", j.spec.system.initial_temperature),
+            JobStart::Measured { prerun, .. } => format!("T_start measured by {} (pending)", prerun.key.0),
+            JobStart::Maxwellian => format!("T_start {:.5}", j.spec.system.initial_temperature),
+        };
         eprintln!(
-            "  {:<12} alpha {:.4}  N {:>5}  T_start {:.5}  transient {:.1} cpp = {:.2} s = {:.1}/lambda_2  window {:.0} cpp  dt \
+            "  {:<12} alpha {:.4}  N {:>5}  {start}  transient {:.1} cpp = {:.2} s = {:.1}/lambda_2  window {:.0} cpp  dt \
             {:.4}  -> {}",
             j.run,
             j.alpha,
             j.spec.system.n_particles,
-            j.spec.system.initial_temperature,
             j.spec.transient_collisions_per_particle,
             i.transient_s,
             i.transient_relaxation_times,
@@ -201,7 +224,7 @@ fn run() -> Result<()> {
         return Ok(());
     }
     if tasks.is_empty() {
-        simulate::prepare_run_dirs(&jobs, &tasks)?;
+        simulate::prepare_run_dirs(jobs, &tasks)?;
         return failed_earlier(summary.failed);
     }
 
@@ -229,7 +252,7 @@ fn run() -> Result<()> {
         log_every_ms: (!args.quiet && !std::io::stderr().is_terminal()).then_some((args.log_every * 1e3) as u64),
         last_line_ms: AtomicU64::new(0),
     };
-    let out = simulate::execute(&jobs, &tasks, &bar)?;
+    let out = simulate::execute(jobs, &tasks, &bar)?;
     bar.pb.finish_and_clear();
     let secs = bar.start.elapsed().as_secs_f64();
     eprintln!(

@@ -28,6 +28,10 @@ pub struct RawRun {
     pub max_lag_s: Option<f64>,
     pub collision_rate_factor: Option<f64>,
     pub final_velocities: Option<bool>,
+    pub start: Option<String>,
+    pub prerun_trajectories: Option<usize>,
+    pub prerun_transient_relaxation_times: Option<f64>,
+    pub prerun_collisions_per_particle: Option<f64>,
     pub paper: Option<Box<RawRun>>,
     pub quick: Option<Box<RawRun>>,
 }
@@ -62,7 +66,29 @@ pub struct RunDef {
     /// DSMC only: each trajectory also stores its final velocities, and `reduce` turns them
     /// into the `measured` theory route (the only rows the run contributes to a figure).
     pub final_velocities: bool,
+    pub start: StartDef,
 }
+
+/// Where a run's trajectories start (`start` in runs.toml).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StartDef {
+    /// An isotropic Maxwellian at the theory's steady temperature over chi^2.
+    Maxwellian,
+    /// A Gaussian with the temperature and kinetic pressure tensor that a short pre-run (from the
+    /// Maxwellian start, cached as a run of its own) measures in its window.
+    Measured(PreRunDef),
+}
+
+/// The pre-run of a [`StartDef::Measured`] run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PreRunDef {
+    pub trajectories: usize,
+    pub transient_relaxation_times: f64,
+    pub measure_collisions_per_particle: f64,
+}
+
+/// The values of `start`.
+pub const STARTS: &str = "\"maxwellian\" (default) or \"measured\"";
 
 impl RunDef {
     pub fn is_two_time(&self) -> bool {
@@ -268,6 +294,48 @@ impl RunsFile {
             ));
         }
         check_name(file, &ks, &source)?;
+        let (start, kst) = pick!(start);
+        let prerun_keys =
+            (pick!(prerun_trajectories), pick!(prerun_transient_relaxation_times), pick!(prerun_collisions_per_particle));
+        let start = match start.as_deref() {
+            None | Some("maxwellian") => {
+                let ((t, kt), (r, kr), (c, kc)) = prerun_keys;
+                let stray = [(t.is_some(), kt), (r.is_some(), kr), (c.is_some(), kc)].into_iter().find(|p| p.0);
+                if let Some((_, key)) = stray {
+                    return Err(ConfigError::invalid(file, key, "a value", "absent unless start = \"measured\""));
+                }
+                StartDef::Maxwellian
+            }
+            Some("measured") => {
+                let ((t, kt), (r, kr), (c, kc)) = prerun_keys;
+                let missing = |key: &str, allowed: &str| {
+                    ConfigError::missing(file, key, format!("{allowed} (start = \"measured\" needs a pre-run)"))
+                };
+                let trajectories = t.ok_or_else(|| missing(&kt, "an integer in [1, 1000]"))?;
+                if !(1..=1000).contains(&trajectories) {
+                    return Err(ConfigError::invalid(file, kt, trajectories, "an integer in [1, 1000]"));
+                }
+                let relax = r.ok_or_else(|| missing(&kr, "a number in [0, 100]"))?;
+                if !(0.0..=100.0).contains(&relax) {
+                    return Err(ConfigError::invalid(
+                        file,
+                        kr,
+                        relax,
+                        "a number in [0, 100] (multiples of 1/lambda_2, from the Maxwellian start)",
+                    ));
+                }
+                let cpp = c.ok_or_else(|| missing(&kc, "a number in (0, 100000]"))?;
+                if !(cpp > 0.0 && cpp <= 1e5) {
+                    return Err(ConfigError::invalid(file, kc, cpp, "a number in (0, 100000]"));
+                }
+                StartDef::Measured(PreRunDef {
+                    trajectories,
+                    transient_relaxation_times: relax,
+                    measure_collisions_per_particle: cpp,
+                })
+            }
+            Some(other) => return Err(ConfigError::invalid(file, kst, format!("{other:?}"), STARTS)),
+        };
         let (sample_every_s, k) = required!(sample_every_s, "a number > 0");
         let (max_lag_s, kl) = pick!(max_lag_s);
         let mut run = RunDef {
@@ -287,6 +355,7 @@ impl RunsFile {
             max_lag_s: None,
             collision_rate_factor,
             final_velocities,
+            start,
         };
         let window = run.measure_window_s();
         if !(sample_every_s > 0.0 && sample_every_s <= window / 10.0) {

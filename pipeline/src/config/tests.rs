@@ -223,6 +223,38 @@ fn final_velocities_are_dsmc_one_time_runs_of_the_measured_source() {
 }
 
 #[test]
+fn a_measured_start_needs_its_pre_run_and_only_then() {
+    let measured = "start = \"measured\"\nprerun_trajectories = 8\nprerun_transient_relaxation_times = 6\nprerun_collisions_per_particle = 50\n";
+    let with = |extra: &str| RUNS.replacen("sample_every_s = 0.5\n", &format!("sample_every_s = 0.5\n{extra}"), 1);
+    let (d, r) = load_with(&with(measured), FIG);
+    r.expect("a measured start with its pre-run loads");
+    let scan = RunsFile::load(&d.0.join("runs.toml")).unwrap().resolve("scan", Profile::Paper).unwrap();
+    assert_eq!(
+        scan.start,
+        StartDef::Measured(PreRunDef { trajectories: 8, transient_relaxation_times: 6.0, measure_collisions_per_particle: 50.0 })
+    );
+    let (d, _) = load_with(RUNS, FIG);
+    let plain = RunsFile::load(&d.0.join("runs.toml")).unwrap().resolve("scan", Profile::Paper).unwrap();
+    assert_eq!(plain.start, StartDef::Maxwellian, "the default");
+    // a profile table may override a pre-run key
+    let quick = with(measured).replace("trajectories = 8\n\n[runs.tt]", "trajectories = 8\nprerun_trajectories = 2\n\n[runs.tt]");
+    let (d, r) = load_with(&quick, FIG);
+    r.unwrap();
+    let q = RunsFile::load(&d.0.join("runs.toml")).unwrap().resolve("scan", Profile::Quick).unwrap();
+    assert!(matches!(q.start, StartDef::Measured(PreRunDef { trajectories: 2, .. })), "{:?}", q.start);
+    for (runs, key, allowed) in [
+        (with("start = \"steady\"\n"), "runs.scan.start", "\"measured\""),
+        (with("start = \"measured\"\n"), "runs.scan.prerun_trajectories", "[1, 1000]"),
+        (with("prerun_trajectories = 4\n"), "runs.scan.prerun_trajectories", "unless start = \"measured\""),
+        (with(&measured.replace("= 8", "= 0")), "runs.scan.prerun_trajectories", "[1, 1000]"),
+        (with(&measured.replace("= 6", "= -1")), "runs.scan.prerun_transient_relaxation_times", "[0, 100]"),
+        (with(&measured.replace("= 50", "= 0")), "runs.scan.prerun_collisions_per_particle", "(0, 100000]"),
+    ] {
+        assert_err(load_with(&runs, FIG).1, "runs.toml", key, allowed);
+    }
+}
+
+#[test]
 fn figure_names_a_missing_run() {
     let fig = FIG.replace("runs = [\"scan\"]", "runs = [\"scan\", \"nope\"]");
     let (_d, r) = load_with(RUNS, &fig);
