@@ -76,11 +76,13 @@ mod tests {
 
     /// The core probe times a real chain: 4 cycles a step is 0.5-4 ns on any
     /// clock from 1 to 8 GHz (a loop folded away by the compiler would take
-    /// about nothing; one with memory round trips would take more).
+    /// about nothing; one with memory round trips would take more). The
+    /// fastest of 40 short chains (0.1-1 ms each): on a shared machine some of
+    /// them run without being preempted, where one long chain would not.
     #[test]
     #[cfg_attr(debug_assertions, ignore = "times optimized code: an unoptimized chain goes through memory")]
     fn core_probe_times_a_dependent_chain() {
-        let ns = core_step_ns(20_000_000);
+        let ns = (0..40).map(|_| core_step_ns(250_000)).fold(f64::INFINITY, f64::min);
         assert!((0.5..4.0).contains(&ns), "{ns} ns per step");
     }
 }

@@ -115,7 +115,7 @@ mod tests {
     #[test]
     fn the_measured_start_is_the_ratio_of_the_window_totals() {
         let t = trajectory(&[&[(1.0, 1.0), (-1.0, -1.0)], &[(2.0, 0.0), (0.0, 0.0)]]);
-        let m = measured_start(&[t.clone()]).unwrap();
+        let m = measured_start(std::slice::from_ref(&t)).unwrap();
         assert_eq!(m, MeasuredStart { temperature: 1.0, stress: InitialStress { xy: 0.5, yy: 0.5 } });
         // two copies of a trajectory average to the same state; no samples, no state
         assert_eq!(measured_start(&[t.clone(), t]).unwrap(), m);

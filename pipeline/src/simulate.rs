@@ -793,7 +793,7 @@ mod tests {
             assert_ne!(key(&RunDef { start: StartDef::Measured(pre), ..m.clone() }, 0.8), job.key, "{pre:?}");
         }
         // the workflow plan lists the pre-run once, before the jobs that wait for it
-        let jobs = plan(&[m.clone()], Path::new("data")).unwrap();
+        let jobs = plan(std::slice::from_ref(&m), Path::new("data")).unwrap();
         let wp = workflow_plan("quick", &[], &jobs);
         assert_eq!(wp.jobs.len(), 4);
         assert!(wp.jobs[..2].iter().all(|j| j.after.is_empty() && j.run == "scan (pre-run)"));

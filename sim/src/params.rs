@@ -179,7 +179,8 @@ impl RunSpec {
         if self.engine == Engine::Edmd && self.collision_rate_factor != 1.0 {
             return Err(bad("collision_rate_factor", self.collision_rate_factor, "exactly 1 for the edmd engine"));
         }
-        if self.engine == Engine::Edmd && !(self.system.box_side() >= EDMD_MIN_BOX_SIDE) {
+        // finite: the system is valid
+        if self.engine == Engine::Edmd && self.system.box_side() < EDMD_MIN_BOX_SIDE {
             return Err(SimError::InvalidParameter {
                 name: "n_particles / density",
                 value: format!("box side {}", self.system.box_side()),
