@@ -31,7 +31,8 @@ use theory::{Conditions, Quantity, Route};
 pub const N_PARTICLES: usize = 2000;
 pub const DENSITY: f64 = 0.02;
 pub const SHEAR_RATE: f64 = 6.32e-3;
-/// Transient in temperature relaxation times 1/lambda_2, as in `figures/runs.toml`.
+/// Transient in temperature relaxation times 1/lambda_2, as the Maxwellian start needs it (the
+/// paper profile's runs, which start from a measured steady state, discard 3).
 pub const TRANSIENT_RELAXATION_TIMES: f64 = 5.0;
 /// Sampling interval in s, as the alpha scan of `figures/runs.toml`.
 pub const SAMPLE_EVERY_S: f64 = 0.5;
@@ -65,9 +66,9 @@ pub fn conditions() -> Conditions {
     Conditions { density: DENSITY, shear_rate: SHEAR_RATE }
 }
 
-/// The spec of one benchmark trajectory, built as `simulate::job_for` does:
-/// start at T_s(Boltzmann) / chi^2, transient of 5 relaxation times,
-/// samples every 0.5 s at the predicted T_s.
+/// The spec of one benchmark trajectory, built as `simulate::job_for` builds a Maxwellian start
+/// (the old profile's, before `start = "measured"`): start at T_s(Boltzmann) / chi^2, transient
+/// of 5 relaxation times, samples every 0.5 s at the predicted T_s.
 pub fn spec_for(engine: Engine, alpha: f64, window_cpp: f64) -> Result<RunSpec, BenchError> {
     let cond = conditions();
     let t_start = theory::steady_temperature(alpha, &cond)? / (chi() * chi());

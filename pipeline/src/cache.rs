@@ -110,7 +110,8 @@ pub fn run_key_with_outputs(spec: &RunSpec, base_seed: u64, engine_version: u32,
 
 /// [`run_key_with_outputs`] of a run whose start is measured by a pre-run (its key and the number
 /// of its trajectories averaged) instead of the start in `spec`: the measured start is a function
-/// of those, so the key is known before the pre-run has run.
+/// of those and of the estimator ([`crate::prerun::MEASURED_START_VERSION`]), so the key is known
+/// before the pre-run has run.
 pub fn run_key_started(
     spec: &RunSpec,
     base_seed: u64,
@@ -125,6 +126,7 @@ pub fn run_key_started(
     }
     if let Some((prerun, trajectories)) = measured_start {
         h.update(b"\0start measured by\0");
+        h.update(&crate::prerun::MEASURED_START_VERSION.to_le_bytes());
         h.update(prerun.0.as_bytes());
         h.update(&trajectories.to_le_bytes());
     }

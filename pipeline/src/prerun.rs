@@ -11,6 +11,11 @@ use crate::trajectory_io::{TrajectoryId, read_trajectory};
 use sim::{InitialStress, Trajectory};
 use thiserror::Error;
 
+/// The version of how a start is measured from a pre-run ([`measured_start`] and the sampling
+/// interval set at it), hashed into the run keys of measured starts: bump it when either changes,
+/// so that no cached trajectory is taken for one started differently.
+pub const MEASURED_START_VERSION: u32 = 1;
+
 #[derive(Debug, Error)]
 pub enum PreRunError {
     #[error(

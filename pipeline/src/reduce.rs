@@ -100,7 +100,8 @@ pub struct TransientCheck {
     /// Discarded transient, units of s and of 1/lambda_2.
     pub transient_s: f64,
     pub transient_relaxation_times: f64,
-    /// Start temperature (prediction) over the measured T_s, minus one.
+    /// Start temperature (the theory's, or the pre-run's for a measured start) over the
+    /// measured T_s, minus one.
     pub start_mismatch: f64,
     /// What is left of that mismatch after the transient if it relaxes with
     /// lambda_2: start_mismatch * exp(-transient_relaxation_times).

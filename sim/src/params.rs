@@ -123,7 +123,7 @@ pub const MAX_SHEAR_RATE: f64 = 1e6;
 pub const EDMD_MIN_BOX_SIDE: f64 = 4.0 * crate::edmd::cells::MIN_CELL_XI * (1.0 + 1e-12);
 /// [`EDMD_MIN_BOX_SIDE`] as the allowed range of an error.
 pub(crate) const EDMD_MIN_BOX_SIDE_ALLOWED: &str =
-    "sqrt(n_particles / density) of at least 4.48 (sigma) for the edmd engine (4 cells of width sqrt(5)/2)";
+    "sqrt(n_particles / density) of at least 4 sqrt(5)/2 = 4.472 (sigma) for the edmd engine (4 cells of width sqrt(5)/2)";
 
 /// `value` in Rust's shortest round-trip form (1e300, not 301 digits).
 fn bad(name: &'static str, value: impl std::fmt::Debug, allowed: &'static str) -> SimError {

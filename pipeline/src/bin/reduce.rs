@@ -121,9 +121,13 @@ fn run() -> Result<()> {
     for l in lines {
         eprintln!("{l}");
     }
-    let drifts: Vec<(f64, usize)> = cache.values().map(|r| (r.transient.z, r.used as usize)).collect();
-    if let Ok(d) = reduce::drift_summary(&drifts) {
-        eprintln!(
+    // each run key once, whatever the homogeneity thresholds it was reduced with
+    let by_key: BTreeMap<&str, (f64, usize)> =
+        cache.values().map(|r| (r.key.as_str(), (r.transient.z, r.used as usize))).collect();
+    let drifts: Vec<(f64, usize)> = by_key.into_values().collect();
+    match reduce::drift_summary(&drifts) {
+        Err(e) => eprintln!("reduce: no drift summary over the jobs: {e}"),
+        Ok(d) => eprintln!(
             "reduce: window drift over {} jobs: mean z = {:+.2} (+- {:.2} if stationary), {} of them negative; chi2 = {:.1} on {} \
              (p = {:.2})",
             d.jobs,
@@ -133,7 +137,7 @@ fn run() -> Result<()> {
             d.significance.chi2,
             d.jobs,
             d.significance.p_value
-        );
+        ),
     }
     Ok(())
 }

@@ -17,6 +17,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use pipeline::cache::Shard;
 use pipeline::cli::{Selection, init_threads};
 use pipeline::config::Figures;
+use pipeline::prerun::PreRunError;
 use pipeline::simulate::{self, Job, JobStart, Progress};
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -158,22 +159,42 @@ fn run() -> Result<()> {
     );
     // a measured start needs the whole of its pre-run, whatever the shard
     let preruns = simulate::pending_preruns(&jobs);
-    if !preruns.is_empty() && !args.dry_run {
-        simulate_jobs(&args, &preruns, Shard::ALL, &format!("{what}, the pre-runs of measured starts"))?;
+    if !preruns.is_empty() {
+        simulate_jobs(&args, &preruns, Shard::ALL, &format!("{what}, the pre-runs of measured starts"), Phase::PreRuns)?;
     }
     for job in &mut jobs {
         match simulate::resolve_start(job) {
             Ok(()) => {}
             // the plan of a dry run shows the start as pending
-            Err(_) if args.dry_run => {}
+            Err(simulate::SimulateError::PreRun(PreRunError::Incomplete { .. })) if args.dry_run => {}
             Err(e) => return Err(e.into()),
         }
     }
-    simulate_jobs(&args, &jobs, args.shard, &what)
+    simulate_jobs(&args, &jobs, args.shard, &what, Phase::Runs)
+}
+
+/// What a call of [`simulate_jobs`] runs: what its failures mean differs.
+#[derive(Clone, Copy, PartialEq)]
+enum Phase {
+    PreRuns,
+    Runs,
+}
+
+impl Phase {
+    /// What a failed trajectory does to the figures.
+    fn consequence(self) -> &'static str {
+        match self {
+            Phase::PreRuns => {
+                "the runs that start from these pre-runs cannot start (a failure is deterministic: lower prerun_trajectories \
+                 below the failed index or change base_seed)"
+            }
+            Phase::Runs => "`reduce` reports them as n_failed; a failure is deterministic and is not retried",
+        }
+    }
 }
 
 /// Verifies the cache of `jobs`, prints the plan and runs what is missing of `shard`.
-fn simulate_jobs(args: &Args, jobs: &[Job], shard: Shard, what: &str) -> Result<()> {
+fn simulate_jobs(args: &Args, jobs: &[Job], shard: Shard, what: &str, phase: Phase) -> Result<()> {
     if !args.dry_run {
         for q in simulate::verify_cached(jobs, shard)? {
             eprintln!(
@@ -200,7 +221,7 @@ fn simulate_jobs(args: &Args, jobs: &[Job], shard: Shard, what: &str) -> Result<
         let i = &j.manifest.info;
         let start = match &j.start {
             JobStart::Measured { resolved: true, .. } => format!("T_start {:.5} measured", j.spec.system.initial_temperature),
-            JobStart::Measured { prerun, .. } => format!("T_start measured by {} (pending)", prerun.key.0),
+            JobStart::Measured { prerun, .. } => format!("T_start measured by {} (pending; dt set at it)", prerun.key.0),
             JobStart::Maxwellian => format!("T_start {:.5}", j.spec.system.initial_temperature),
         };
         eprintln!(
@@ -225,7 +246,7 @@ fn simulate_jobs(args: &Args, jobs: &[Job], shard: Shard, what: &str) -> Result<
     }
     if tasks.is_empty() {
         simulate::prepare_run_dirs(jobs, &tasks)?;
-        return failed_earlier(summary.failed);
+        return failed_earlier(summary.failed, phase);
     }
 
     let expected: f64 = tasks.iter().map(|t| jobs[t.job].collisions_per_trajectory()).sum();
@@ -271,26 +292,23 @@ fn simulate_jobs(args: &Args, jobs: &[Job], shard: Shard, what: &str) -> Result<
         eprintln!("simulate: {} trajectories were simulated by another process sharing the data root", out.done_by_others);
     }
     for (j, i, msg) in &out.failures {
-        eprintln!("  FAILED {} alpha {} trajectory {}: {}", jobs[*j].run, jobs[*j].alpha, i, msg);
+        eprintln!("  FAILED {} alpha {} trajectory {} ({}): {}", jobs[*j].run, jobs[*j].alpha, i, jobs[*j].key.0, msg);
     }
     if !out.failures.is_empty() {
         anyhow::bail!(
-            "{} of {} trajectories failed in the engine (markers traj-NNNNN.failed.toml beside them; `reduce` reports them as \
-            n_failed); \
-             a failure is deterministic and is not retried",
+            "{} of {} trajectories failed in the engine (markers traj-NNNNN.failed.toml beside them); {}",
             out.failures.len(),
-            tasks.len()
+            tasks.len(),
+            phase.consequence()
         );
     }
-    failed_earlier(summary.failed)
+    failed_earlier(summary.failed, phase)
 }
 
 /// Trajectories that failed in an earlier run make the selection incomplete: an error, as when they failed.
-fn failed_earlier(failed: u64) -> Result<()> {
+fn failed_earlier(failed: u64, phase: Phase) -> Result<()> {
     if failed > 0 {
-        anyhow::bail!(
-            "{failed} trajectories failed in an earlier run (markers traj-NNNNN.failed.toml); `reduce` reports them as n_failed"
-        );
+        anyhow::bail!("{failed} trajectories failed in an earlier run (markers traj-NNNNN.failed.toml); {}", phase.consequence());
     }
     Ok(())
 }

@@ -207,9 +207,22 @@ impl RunsFile {
         if !(2..=1_000_000).contains(&n_particles) {
             return Err(ConfigError::invalid(file, k, n_particles, "an integer in [2, 1000000]"));
         }
+        let kn = k;
         let (density, k) = required!(density, "a number in (0, 0.5]");
         if !(density > 0.0 && density <= 0.5) {
             return Err(ConfigError::invalid(file, k, density, "a number in (0, 0.5] (dilute gas)"));
+        }
+        if engine == Engine::Edmd && (n_particles as f64 / density).sqrt() < sim::params::EDMD_MIN_BOX_SIDE {
+            let fewest = (sim::params::EDMD_MIN_BOX_SIDE.powi(2) * density).ceil();
+            return Err(ConfigError::invalid(
+                file,
+                kn,
+                n_particles,
+                format!(
+                    "at least {fewest} at density {density} for engine = \"edmd\" (a box side sqrt(N/n) of at least 4 \
+                     sqrt(5)/2 sigma: 4 cells per side)"
+                ),
+            ));
         }
         let (shear_rate, k) = required!(shear_rate, "a number in (0, 1]");
         if !(shear_rate > 0.0 && shear_rate <= 1.0) {
@@ -295,6 +308,7 @@ impl RunsFile {
         }
         check_name(file, &ks, &source)?;
         let (start, kst) = pick!(start);
+        let mut prerun_window_key = None;
         let prerun_keys =
             (pick!(prerun_trajectories), pick!(prerun_transient_relaxation_times), pick!(prerun_collisions_per_particle));
         let start = match start.as_deref() {
@@ -328,6 +342,7 @@ impl RunsFile {
                 if !(cpp > 0.0 && cpp <= 1e5) {
                     return Err(ConfigError::invalid(file, kc, cpp, "a number in (0, 100000]"));
                 }
+                prerun_window_key = Some(kc);
                 StartDef::Measured(PreRunDef {
                     trajectories,
                     transient_relaxation_times: relax,
@@ -369,6 +384,20 @@ impl RunsFile {
                     window / 10.0
                 ),
             ));
+        }
+        if let (StartDef::Measured(pre), Some(kc)) = (run.start, prerun_window_key) {
+            let prerun_window = pre.measure_collisions_per_particle / run.collisions_per_s();
+            if sample_every_s > prerun_window / 10.0 {
+                return Err(ConfigError::invalid(
+                    file,
+                    kc,
+                    pre.measure_collisions_per_particle,
+                    format!(
+                        "at least {:.1} (10 samples of sample_every_s = {sample_every_s} in the pre-run's window)",
+                        10.0 * sample_every_s * run.collisions_per_s()
+                    ),
+                ));
+            }
         }
         if let (true, Some(lag)) = (final_velocities, max_lag_s) {
             return Err(ConfigError::invalid(

@@ -198,6 +198,16 @@ fn ranges_are_checked() {
     }
 }
 
+/// An EDMD box too small for the cell grid is refused on load, naming the key and the fewest
+/// disks the density allows ((4 sqrt(5)/2)^2 n = 20 x 0.21 = 4.2, rounded up: 5).
+#[test]
+fn an_edmd_box_too_small_for_its_cells_is_refused_on_load() {
+    let small = RUNS.replacen("n_particles = 500", "n_particles = 4", 1).replacen("density = 0.02", "density = 0.21", 1);
+    assert_err(load_with(&small, FIG).1, "runs.toml", "runs.scan.quick.n_particles", "at least 5 at density 0.21");
+    let fits = RUNS.replacen("n_particles = 500", "n_particles = 5", 1).replacen("density = 0.02", "density = 0.21", 1);
+    load_with(&fits, FIG).1.expect("the smallest box loads");
+}
+
 #[test]
 fn rate_factor_is_dsmc_only() {
     let runs = RUNS.replace("engine = \"edmd\"", "engine = \"edmd\"\ncollision_rate_factor = 1.1");
@@ -249,6 +259,7 @@ fn a_measured_start_needs_its_pre_run_and_only_then() {
         (with(&measured.replace("= 8", "= 0")), "runs.scan.prerun_trajectories", "[1, 1000]"),
         (with(&measured.replace("= 6", "= -1")), "runs.scan.prerun_transient_relaxation_times", "[0, 100]"),
         (with(&measured.replace("= 50", "= 0")), "runs.scan.prerun_collisions_per_particle", "(0, 100000]"),
+        (with(&measured.replace("= 50", "= 5")), "runs.scan.prerun_collisions_per_particle", "10 samples"),
     ] {
         assert_err(load_with(&runs, FIG).1, "runs.toml", key, allowed);
     }

@@ -187,6 +187,49 @@ mod tests {
         }
     }
 
+    /// The one-wall exit on its own, each of its cases against the brute-force first crossing of
+    /// `hi` (no lower wall): moving out (b > 0; decelerating, accelerating, or turning back
+    /// before the wall), moving in but accelerated out (b <= 0, a < 0), never (b <= 0, a >= 0),
+    /// and a start past the wall from round-off, which counts as on it.
+    #[test]
+    fn one_wall_exit_matches_brute_force_in_every_case() {
+        for (p0, b, a) in [
+            (0.5, 0.3, 0.01),
+            (0.5, 0.3, -0.2),
+            (0.2, 1.0, 0.05),
+            (0.5, 0.1, 0.2),
+            (0.8, -0.2, -0.3),
+            (0.3, 0.0, -0.1),
+            (0.5, -0.3, 0.0),
+            (0.5, 0.0, 0.2),
+            (0.9, -0.1, 0.05),
+        ] {
+            let t = exit_time_upper(p0 - 1.0, b, a);
+            let tb = brute(p0, b, a, f64::NEG_INFINITY, 1.0, 200.0);
+            if tb.is_finite() {
+                assert!((t - tb).abs() < 1e-6 * (1.0 + tb), "{p0} {b} {a}: {t} vs {tb}");
+            } else {
+                assert_eq!(t, f64::INFINITY, "{p0} {b} {a}");
+            }
+        }
+        assert_eq!(exit_time_upper(1e-15, 0.3, 0.0), 0.0);
+    }
+
+    /// `wrap` maps onto [0, L) by a whole number of box sides, for coordinates a few boxes out on
+    /// either side, on the walls, and just below L (where the floor rounds up).
+    #[test]
+    fn wrap_moves_by_whole_boxes_into_the_box() {
+        let l = 7.25;
+        for v in [0.0, 3.0, l, -l, 2.5 * l, -3.7 * l, 11.0 * l + 0.1, -1e-17, l - 1e-15, 1e-300] {
+            let w = wrap(v, l);
+            assert!((0.0..l).contains(&w), "{v} -> {w}");
+            let boxes = (v - w) / l;
+            assert!((boxes - boxes.round()).abs() < 1e-12, "{v} -> {w}: {boxes} boxes");
+        }
+        assert_eq!(wrap(2.5 * l, l), 0.5 * l);
+        assert_eq!(wrap(-0.25 * l, l), 0.75 * l);
+    }
+
     #[test]
     fn linear_exit_is_the_zero_acceleration_case_bit_for_bit() {
         let mut rnd = crate::edmd::test_uniform(99u64);

@@ -53,29 +53,52 @@ fn run_rows(ctx: &Ctx) -> Result<Vec<Markup>, ReportError> {
     let mut names: Vec<String> = ctx.figs.iter().flat_map(|f| f.config.runs.clone()).collect();
     names.sort();
     names.dedup();
+    let cached = |job: &crate::simulate::Job| match crate::cache::read_manifest(&job.dir).ok() {
+        Some(m) if m.engine_version == m.spec.engine.version() => "cached".to_string(),
+        Some(m) => format!("cached, engine v{} ≠ v{}", m.engine_version, m.spec.engine.version()),
+        None => "not in cache".to_string(),
+    };
+    let row = |name: &str, alpha: f64, n: usize, trajectories: u64, base_seed: u64, key: &str, cached: &str| {
+        html! {
+            tr {
+                td.l { code { (name) } }
+                td { (fixed(alpha, 2)) } td { (n) } td { (trajectories) } td { (base_seed) }
+                td { (crate::cache::trajectory_seed(base_seed, alpha, 0)) }
+                td.l.hash { (key) } td.l { (cached) }
+            }
+        }
+    };
     let mut rows = Vec::new();
     for name in &names {
         let run = ctx.config.runs.resolve(name, opts.profile).map_err(|e| ReportError::Input(e.to_string()))?;
         for &alpha in &run.alpha {
-            let (key, cached) = match crate::simulate::job_for(&run, alpha, &opts.data) {
+            match crate::simulate::job_for(&run, alpha, &opts.data) {
                 Ok(job) => {
-                    let c = match crate::cache::read_manifest(&job.dir).ok() {
-                        Some(m) if m.engine_version == m.spec.engine.version() => "cached".to_string(),
-                        Some(m) => format!("cached, engine v{} ≠ v{}", m.engine_version, m.spec.engine.version()),
-                        None => "not in cache".to_string(),
-                    };
-                    (job.key.0, c)
+                    rows.push(row(name, alpha, run.n_particles, job.trajectories, job.base_seed, &job.key.0, &cached(&job)));
+                    // a measured start's pre-run is a run of its own, with seeds of its own
+                    if let crate::simulate::JobStart::Measured { prerun, .. } = &job.start {
+                        let label = format!("{name} (pre-run)");
+                        rows.push(row(
+                            &label,
+                            alpha,
+                            run.n_particles,
+                            prerun.trajectories,
+                            prerun.base_seed,
+                            &prerun.key.0,
+                            &cached(prerun),
+                        ));
+                    }
                 }
-                Err(e) => (format!("(no key: {e})"), String::new()),
-            };
-            rows.push(html! {
-                tr {
-                    td.l { code { (name) } }
-                    td { (fixed(alpha, 2)) } td { (run.n_particles) } td { (run.trajectories) } td { (run.base_seed) }
-                    td { (crate::cache::trajectory_seed(run.base_seed, alpha, 0)) }
-                    td.l.hash { (key) } td.l { (cached) }
-                }
-            });
+                Err(e) => rows.push(row(
+                    name,
+                    alpha,
+                    run.n_particles,
+                    run.trajectories as u64,
+                    run.base_seed,
+                    &format!("(no key: {e})"),
+                    "",
+                )),
+            }
         }
     }
     Ok(rows)
