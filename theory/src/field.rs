@@ -119,3 +119,73 @@ pub fn mat_inv<F: Field>(a: &Mat4<F>) -> Option<Mat4<F>> {
     }
     Some(inv)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The parts of a complex number, by definition.
+    #[test]
+    fn the_parts_of_a_number() {
+        let z = C64::new(1.5, -2.0);
+        assert_eq!(
+            (Field::re(&z), Field::im(&z), Field::conj(&z)),
+            (C64::new(1.5, 0.0), C64::new(-2.0, 0.0), C64::new(1.5, 2.0))
+        );
+        assert_eq!(z.lead(), (0, z));
+        assert_eq!(C64::new(0.0, 0.0).lead().0, i32::MAX);
+    }
+
+    /// The inverse of a matrix whose first pivot is zero (a row swap is needed) times the matrix
+    /// is the identity; a singular matrix has none.
+    #[test]
+    fn the_inverse_pivots_past_a_zero_and_refuses_a_singular_matrix() {
+        let rows = [[0.0, 2.0, 1.0, 0.5], [1.0, 1.0, 0.0, 2.0], [3.0, 0.0, 1.0, 1.0], [0.5, 1.0, 2.0, 0.0]];
+        let a: Mat4<C64> = mat_from_fn(|i, j| C64::new(rows[i][j], 0.0));
+        let p = mat_mul(&mat_inv(&a).expect("invertible"), &a);
+        for (i, row) in p.iter().enumerate() {
+            for (j, x) in row.iter().enumerate() {
+                assert!((x - C64::new(if i == j { 1.0 } else { 0.0 }, 0.0)).norm() < 1e-14, "{i} {j}: {x}");
+            }
+        }
+        let singular: Mat4<C64> = mat_from_fn(|i, j| C64::new(rows[i][j] * (i != 3) as u8 as f64, 0.0));
+        assert!(mat_inv(&singular).is_none());
+        assert_eq!(transpose(&a)[0][2], a[2][0]);
+        // partial pivoting: the largest entry of the column is the pivot, not the first or the
+        // last nonzero one; an elimination by the tiny one leaves an error of order 1 (the
+        // classic 2 x 2 example, embedded)
+        for (tiny_row, tiny) in [
+            (0, [[1e-20, 1.0, 0.0, 0.0], [1.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]),
+            (1, [[1.0, 1.0, 0.0, 0.0], [1e-20, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]),
+        ] {
+            let t: Mat4<C64> = mat_from_fn(|i, j| C64::new(tiny[i][j], 0.0));
+            let inv = mat_inv(&t).unwrap();
+            // exact inverses: of [[d, 1], [1, 1]], [[1, -1], [-1, d]] / (d - 1); of [[1, 1], [d, 1]],
+            // [[1, -1], [-d, 1]] / (1 - d)
+            let want = if tiny_row == 0 { [-1.0, 1.0, 1.0, -1e-20] } else { [1.0, -1.0, -1e-20, 1.0] };
+            for (k, (i, j)) in [(0, 0), (0, 1), (1, 0), (1, 1)].into_iter().enumerate() {
+                assert!((inv[i][j].re - want[k]).abs() < 1e-15, "({i}, {j}): {} vs {}", inv[i][j], want[k]);
+            }
+        }
+    }
+
+    /// Series pivots by lowest eps-order: for [[eps, 1], [1, 1]] (embedded) the pivot is the 1, so
+    /// the inverse [[1, -1], [-1, eps]] / (eps - 1) keeps the full precision of its inputs. An
+    /// eps pivot would cancel the leading terms of 1 - 1/eps and lose an order.
+    #[test]
+    fn series_pivots_by_lowest_order() {
+        use crate::series::{LEN, Series};
+        let (zero, one, eps) = (Series::from_f(0.0), Series::from_f(1.0), Series::eps());
+        let a: Mat4<Series> = mat_from_fn(|i, j| match (i, j) {
+            (0, 0) => eps.clone(),
+            (0, 1) | (1, 0) | (1, 1) | (2, 2) | (3, 3) => one.clone(),
+            _ => zero.clone(),
+        });
+        let inv = mat_inv(&a).unwrap();
+        // -1 / (1 - eps) = -(1 + eps + eps^2 + ...), known to O(eps^LEN)
+        assert!(inv[0][0].prec() >= LEN as i32, "precision {}", inv[0][0].prec());
+        for k in 0..LEN as i32 {
+            assert!((inv[0][0].coeff(k).unwrap() + C64::new(1.0, 0.0)).norm() < 1e-12, "eps^{k}");
+        }
+    }
+}
