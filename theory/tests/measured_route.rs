@@ -198,6 +198,16 @@ fn fed_with_the_jenkins_richman_inputs_the_route_is_the_exact_route() {
         }
     }
     assert!(measured_b0(1.0, &MeasuredInputs { t: [[0.0; 4]; 4], moments: [[0.0; 4]; 4], pxy: 0.0, pyy: 1.0 }).is_err());
+    // alpha outside (0, 1) is refused as such, also with inputs that would otherwise solve
+    let good = MeasuredInputs {
+        t: std::array::from_fn(|i| std::array::from_fn(|j| th.exact(0.8).t[i][j].re)),
+        moments: std::array::from_fn(|i| std::array::from_fn(|j| th.exact(0.8).moments[i][j].re)),
+        pxy: th.exact(0.8).steady.pxy.re,
+        pyy: th.exact(0.8).steady.pyy.re,
+    };
+    for alpha in [0.0, 1.0, 1.5, -0.5] {
+        assert!(matches!(measured_b0(alpha, &good), Err(theory::TheoryError::AlphaOutOfRange(_))), "alpha {alpha}");
+    }
     // no shear stress: no steady shear rate, an error and not a panic
     let d = th.exact(0.8);
     let bad = MeasuredInputs {
@@ -206,7 +216,11 @@ fn fed_with_the_jenkins_richman_inputs_the_route_is_the_exact_route() {
         pxy: 0.0,
         pyy: d.steady.pyy.re,
     };
-    assert!(measured_b0(0.8, &bad).is_err());
+    // for either sign of the zero (a_s = -zeta/P_xy is -inf or +inf)
+    for pxy in [0.0, -0.0] {
+        let e = measured_b0(0.8, &MeasuredInputs { pxy, ..bad.clone() }).unwrap_err().to_string();
+        assert!(e.contains("no steady shear rate"), "P_xy = {pxy}: {e}");
+    }
     // far-off inputs (cooling rate, P_xy and P_yy scaled by up to 1e3 either way) give finite
     // numbers or an error, never a panic or a NaN
     for fz in [1e-3, 0.1, 1.0, 10.0, 1e3] {
@@ -255,5 +269,30 @@ fn the_modes_follow_the_measured_steady_state() {
     let b2 = measured_b0(alpha, &inputs).unwrap();
     let (rxy, ryy) = theory::measured::steady_residuals(&st);
     assert!(rxy.abs() > 1e-3 && ryy.abs() > 1e-3, "no longer a fixed point: {rxy} {ryy}");
+    // by hand, from the balances at the fixed point, (bz + zeta) P_xy = -a P_yy and
+    // bz (1 - P_yy) = zeta P_yy: with zeta and a 1.1 times larger, the xy balance is
+    // -0.1 bz P_xy and the yy balance -0.1 zeta P_yy, both in units of bz = beta z
+    let (s0, bz) = (&d.steady, d.steady.beta.re * d.steady.z.re);
+    assert!((rxy - (-0.1 * s0.pxy.re)).abs() < 1e-12, "{rxy} vs {}", -0.1 * s0.pxy.re);
+    assert!((ryy - (-0.1 * s0.zeta.re * s0.pyy.re / bz)).abs() < 1e-12, "{ryy}");
     assert!((b2[1][1] - b[1][1]).abs() > 1e-3, "B22(0) does not respond to the steady state: {} {}", b[1][1], b2[1][1]);
+}
+
+/// The pair sample of the T_ij estimator: n pairs per neighbour distance d, each unordered pair
+/// once and never a disk with itself, d capped at (n - 1)/2 (beyond, d and n - d name the same
+/// pairs); for n = 5 written out.
+#[test]
+fn neighbour_pairs_are_distinct_unordered_pairs() {
+    assert_eq!(neighbour_pairs(5, 1), [(0, 1), (1, 2), (2, 3), (3, 4), (4, 0)]);
+    for n in 2..14 {
+        for per_particle in [1, 2, 3, 50] {
+            let pairs = neighbour_pairs(n, per_particle);
+            assert_eq!(pairs.len(), n * per_particle.min((n - 1) / 2), "n {n}, {per_particle} per particle");
+            let mut seen = std::collections::BTreeSet::new();
+            for &(a, b) in &pairs {
+                assert!(a < n && b < n && a != b, "n {n}: ({a}, {b})");
+                assert!(seen.insert((a.min(b), a.max(b))), "n {n}, {per_particle}: ({a}, {b}) twice");
+            }
+        }
+    }
 }
