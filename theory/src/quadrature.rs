@@ -45,5 +45,9 @@ mod tests {
         let (x, w) = gauss_legendre(12, 0.0, 2.0);
         let m: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(7)).sum();
         assert!((m - 2f64.powi(8) / 8.0).abs() < 1e-11);
+        // an interval off the origin: int_1^3 x^7 dx = (3^8 - 1)/8 = 820
+        let (x, w) = gauss_legendre(6, 1.0, 3.0);
+        let m: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(7)).sum();
+        assert!((m - 820.0).abs() < 1e-10, "{m}");
     }
 }

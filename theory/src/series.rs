@@ -197,6 +197,30 @@ impl Field for Series {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A zero known to O(eps^5), divided by eps^2, is a zero known to O(eps^3); times eps^2 to
+    /// O(eps^7) (precision tracking of exact cancellations).
+    #[test]
+    fn a_known_zero_keeps_its_precision_through_products_and_quotients() {
+        let zero = Series { val: 5, c: vec![] };
+        let e2 = Series::eps() * Series::eps();
+        assert_eq!((zero.clone() / e2.clone()).prec(), 3);
+        assert_eq!((zero * e2).prec(), 7);
+    }
+
+    /// The round-off threshold of `normalized` is relative to the series' own size: a series of
+    /// small numbers keeps its leading coefficient, and a leading residue 1e-12 of the next
+    /// coefficient's size is dropped whatever that size.
+    #[test]
+    fn normalized_drops_relative_round_off_only() {
+        let c = |x: f64| C64::new(x, 0.0);
+        for scale in [1e-8, 1.0, 1e6] {
+            let small = Series::exact(0, &[c(scale), c(2.0 * scale)]).normalized();
+            assert_eq!((small.val, small.c[0]), (0, c(scale)), "scale {scale}");
+            let residue = Series::exact(0, &[c(1e-12 * scale), c(scale)]).normalized();
+            assert_eq!((residue.val, residue.c[0]), (1, c(scale)), "scale {scale}");
+        }
+    }
     #[test]
     fn inverse_sqrt_and_precision() {
         let e = Series::eps();

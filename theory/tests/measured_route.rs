@@ -216,6 +216,10 @@ fn fed_with_the_jenkins_richman_inputs_the_route_is_the_exact_route() {
         pxy: 0.0,
         pyy: d.steady.pyy.re,
     };
+    // no cooling: a_s = 0, no steady state either
+    let mut cold = bad.clone();
+    (cold.t[0][1], cold.t[1][0], cold.pxy) = (0.0, 0.0, d.steady.pxy.re);
+    assert!(measured_b0(0.8, &cold).unwrap_err().to_string().contains("no steady shear rate"));
     // for either sign of the zero (a_s = -zeta/P_xy is -inf or +inf)
     for pxy in [0.0, -0.0] {
         let e = measured_b0(0.8, &MeasuredInputs { pxy, ..bad.clone() }).unwrap_err().to_string();
