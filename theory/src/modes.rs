@@ -162,3 +162,28 @@ pub fn null_vector(m: &nalgebra::Matrix4<f64>, lambda: C64, norm_idx: usize, nor
     let s = norm_val / v[norm_idx];
     v.map(|z| z * s)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On a dense matrix with a vanishing first row (no entry of the block zero, unlike the
+    /// USF's M, where several products of the cubic drop out) and, like M, one real root and a
+    /// complex pair (0.4621 and 0.9189 -+ 0.8344 i), each eigenvalue is a root of det(M' - l)
+    /// computed by nalgebra's LU determinant, an independent route.
+    #[test]
+    fn eigenvalues_are_roots_of_the_block_determinant() {
+        let rows = [[0.0, 0.0, 0.0, 0.0], [0.3, 0.9, 0.8, 0.1], [-0.2, -0.9, 1.0, 0.3], [0.6, 0.2, -0.1, 0.4]];
+        let m: Mat4<C64> = mat_from_fn(|i, j| C64::new(rows[i][j], 0.0));
+        let lambda = eigenvalues(&m);
+        assert_eq!(lambda[0], C64::new(0.0, 0.0));
+        for l in &lambda[1..] {
+            let block = nalgebra::Matrix3::from_fn(|i, j| m[i + 1][j + 1] - if i == j { *l } else { C64::new(0.0, 0.0) });
+            assert!(block.determinant().norm() < 1e-12, "l = {l}: det {}", block.determinant());
+        }
+        // the three roots are the block's: their sum is its trace, their product its determinant
+        let block = nalgebra::Matrix3::from_fn(|i, j| m[i + 1][j + 1]);
+        assert!((lambda[1] + lambda[2] + lambda[3] - block.trace()).norm() < 1e-12);
+        assert!((lambda[1] * lambda[2] * lambda[3] - block.determinant()).norm() < 1e-12);
+    }
+}
