@@ -138,8 +138,8 @@ TOOLS ?= $(HOME)/.cache/usf-repro/tools
 MUTANTS_VERSION := 27.1.0
 # CARGO_TARGET_DIR is unset: cargo-mutants then builds inside each of its copies of the tree (one
 # per job of -j N), so mutated builds never replace the stage binaries or hold the main build's
-# lock, and parallel jobs do not overwrite each other's test binaries (with one shared target
-# directory they did: a job could test another job's mutant)
+# lock, and parallel jobs do not overwrite each other's test binaries (a job would otherwise test
+# another job's mutant)
 MUTANTS_FILES ?= theory/src/**/*.rs stats/src/**/*.rs sim/src/edmd/collision.rs sim/src/edmd/geometry.rs \
     sim/src/observables.rs sim/src/params.rs sim/src/dsmc/*.rs
 mutants:

@@ -66,9 +66,9 @@ pub fn conditions() -> Conditions {
     Conditions { density: DENSITY, shear_rate: SHEAR_RATE }
 }
 
-/// The spec of one benchmark trajectory, built as `simulate::job_for` builds a Maxwellian start
-/// (the old profile's, before `start = "measured"`): start at T_s(Boltzmann) / chi^2, transient
-/// of 5 relaxation times, samples every 0.5 s at the predicted T_s.
+/// The spec of one benchmark trajectory, built as `simulate::job_for` builds a Maxwellian start:
+/// start at T_s(Boltzmann) / chi^2, transient of 5 relaxation times, samples every 0.5 s at the
+/// predicted T_s.
 pub fn spec_for(engine: Engine, alpha: f64, window_cpp: f64) -> Result<RunSpec, BenchError> {
     let cond = conditions();
     let t_start = theory::steady_temperature(alpha, &cond)? / (chi() * chi());
