@@ -5,9 +5,8 @@
 //! gas does not first cool below T_s (as it does from a Maxwellian, where P_xy = 0), and the
 //! start is off the plateau only by the pre-run's statistical error.
 
-use crate::cache::{TrajectoryState, trajectory_path, trajectory_seed};
+use crate::cache::TrajectoryState;
 use crate::simulate::Job;
-use crate::trajectory_io::{TrajectoryId, read_trajectory};
 use sim::{InitialStress, Trajectory};
 use thiserror::Error;
 
@@ -70,29 +69,18 @@ pub fn measure(prerun: &Job, run: &str) -> Result<MeasuredStart, PreRunError> {
             let (run, alpha, total) = (run.to_string(), prerun.alpha, prerun.trajectories);
             return Err(PreRunError::Incomplete { key, run, alpha, index, total, state });
         }
-        let path = trajectory_path(&prerun.dir, index);
-        let (t, id, _) =
-            read_trajectory(&path).map_err(|e| PreRunError::Unreadable { key: key.clone(), message: e.to_string() })?;
-        let want = TrajectoryId { index, seed: trajectory_seed(prerun.base_seed, prerun.alpha, index) };
-        if id != want {
-            let message = format!("{}: holds trajectory {} (seed {}), not {index}", path.display(), id.index, id.seed);
-            return Err(PreRunError::Unreadable { key, message });
-        }
+        let t = crate::simulate::read_cached(prerun, index)
+            .map_err(|message| PreRunError::Unreadable { key: key.clone(), message })?;
         trajectories.push(t);
     }
     let m = measured_start(&trajectories);
     match m {
-        Some(m) if m.temperature.is_finite() && m.temperature > 0.0 && positive_definite(m.stress) => Ok(m),
+        Some(m) if m.temperature.is_finite() && m.temperature > 0.0 && m.stress.validate().is_ok() => Ok(m),
         _ => {
             let (temperature, xy, yy) = m.map_or((f64::NAN, f64::NAN, f64::NAN), |m| (m.temperature, m.stress.xy, m.stress.yy));
             Err(PreRunError::Degenerate { key, temperature, xy, yy })
         }
     }
-}
-
-/// What `sim::SystemParams::validate` accepts as a start's tensor: 0 < yy < 2 and xy^2 < xx yy.
-fn positive_definite(st: InitialStress) -> bool {
-    st.yy > 0.0 && st.yy < 2.0 && st.xy.is_finite() && st.xy * st.xy < (2.0 - st.yy) * st.yy
 }
 
 #[cfg(test)]
@@ -125,6 +113,6 @@ mod tests {
         // two copies of a trajectory average to the same state; no samples, no state
         assert_eq!(measured_start(&[t.clone(), t]).unwrap(), m);
         assert_eq!(measured_start(&[]), None);
-        assert!(positive_definite(m.stress) && !positive_definite(InitialStress { xy: 1.0, yy: 1.0 }));
+        assert!(m.stress.validate().is_ok() && InitialStress { xy: 1.0, yy: 1.0 }.validate().is_err());
     }
 }

@@ -145,8 +145,9 @@ pub fn job_for(run: &RunDef, alpha: f64, data: &Path) -> Result<Job, SimulateErr
         trajectories: run.trajectories,
         final_velocities: run.final_velocities,
     };
+    let theory = TheoryStart::of(run, alpha)?;
     let StartDef::Measured(pre) = run.start else {
-        return maxwellian_job(run, &run.name, alpha, size, None, data);
+        return maxwellian_job(run, &run.name, alpha, theory, size, None, data);
     };
     let prerun_size = JobSize {
         base_seed: prerun_seed(run.base_seed),
@@ -155,8 +156,8 @@ pub fn job_for(run: &RunDef, alpha: f64, data: &Path) -> Result<Job, SimulateErr
         trajectories: pre.trajectories,
         final_velocities: false,
     };
-    let prerun = maxwellian_job(run, &format!("{} (pre-run)", run.name), alpha, prerun_size, None, data)?;
-    let mut job = maxwellian_job(run, &run.name, alpha, size, Some((&prerun.key, prerun.trajectories)), data)?;
+    let prerun = maxwellian_job(run, &format!("{} (pre-run)", run.name), alpha, theory, prerun_size, None, data)?;
+    let mut job = maxwellian_job(run, &run.name, alpha, theory, size, Some((&prerun.key, prerun.trajectories)), data)?;
     job.manifest.info.start_measured_by = Some(prerun.key.0.clone());
     job.start = JobStart::Measured { prerun: Box::new(prerun), resolved: false };
     Ok(job)
@@ -169,6 +170,27 @@ pub fn prerun_seed(base_seed: u64) -> u64 {
     h.update(b"usf-repro pre-run seed v1\0");
     h.update(&base_seed.to_le_bytes());
     u64::from_le_bytes(h.finalize().as_bytes()[..8].try_into().expect("32-byte hash"))
+}
+
+/// What the theory gives a run at one alpha: the Maxwellian start's temperature (T_s of the
+/// Boltzmann theory over the rate enhancement squared) and the relaxation time 1/lambda_2 in s.
+#[derive(Debug, Clone, Copy)]
+struct TheoryStart {
+    t_start: f64,
+    relaxation_s: f64,
+}
+
+impl TheoryStart {
+    fn of(run: &RunDef, alpha: f64) -> Result<TheoryStart, SimulateError> {
+        let cond = Conditions { density: run.density, shear_rate: run.shear_rate };
+        let terr = |source| SimulateError::Theory { run: run.name.clone(), alpha, source };
+        let t_boltzmann = theory::steady_temperature(alpha, &cond).map_err(terr)?;
+        let chi = rate_enhancement(run);
+        let lambda2 = theory::evaluate(Route::Exact, alpha, Quantity::lambda2, None, &cond)
+            .map_err(terr)?
+            .ok_or_else(|| SimulateError::NoTheory { run: run.name.clone(), alpha, what: "lambda2" })?;
+        Ok(TheoryStart { t_start: t_boltzmann / (chi * chi), relaxation_s: 1.0 / lambda2 })
+    }
 }
 
 /// What differs between a run's job and its pre-run's.
@@ -187,19 +209,12 @@ fn maxwellian_job(
     run: &RunDef,
     name: &str,
     alpha: f64,
+    theory: TheoryStart,
     size: JobSize,
     measured_start: Option<(&RunKey, u64)>,
     data: &Path,
 ) -> Result<Job, SimulateError> {
-    let cond = Conditions { density: run.density, shear_rate: run.shear_rate };
-    let terr = |source| SimulateError::Theory { run: name.to_string(), alpha, source };
-    let t_boltzmann = theory::steady_temperature(alpha, &cond).map_err(terr)?;
-    let chi = rate_enhancement(run);
-    let t_start = t_boltzmann / (chi * chi);
-    let lambda2 = theory::evaluate(Route::Exact, alpha, Quantity::lambda2, None, &cond)
-        .map_err(terr)?
-        .ok_or_else(|| SimulateError::NoTheory { run: name.to_string(), alpha, what: "lambda2" })?;
-    let relaxation_s = 1.0 / lambda2;
+    let TheoryStart { t_start, relaxation_s } = theory;
     let transient_s = size.transient_relaxation_times * relaxation_s;
     let spec = RunSpec {
         engine: run.engine,
@@ -475,20 +490,11 @@ pub fn verify_cached(jobs: &[Job], shard: Shard) -> Result<Vec<Quarantined>, Exe
         .par_iter()
         .filter_map(|&(j, index)| {
             let job = &jobs[j];
-            let traj = trajectory_path(&job.dir, index);
-            let want = TrajectoryId { index, seed: trajectory_seed(job.base_seed, job.alpha, index) };
             // each reason names the file
-            let reason = match read_trajectory(&traj) {
-                Err(e) => Some(e.to_string()),
-                Ok((_, id, _)) if id != want => Some(format!(
-                    "{}: holds trajectory {} (seed {}), not {} (seed {})",
-                    traj.display(),
-                    id.index,
-                    id.seed,
-                    want.index,
-                    want.seed
-                )),
+            let reason = match read_cached(job, index) {
+                Err(e) => Some(e),
                 Ok(_) if job.final_velocities => {
+                    let want = TrajectoryId { index, seed: trajectory_seed(job.base_seed, job.alpha, index) };
                     read_velocities(&velocities_path(&job.dir, index), want).err().map(|e| e.to_string())
                 }
                 Ok(_) => None,
@@ -507,6 +513,25 @@ pub fn verify_cached(jobs: &[Job], shard: Shard) -> Result<Vec<Quarantined>, Exe
         out.push(Quarantined { path, moved_to, reason });
     }
     Ok(out)
+}
+
+/// Trajectory `index` of `job` as the cache holds it, checked (checksum, finite values, and the
+/// index and seed of its place); the error names the file.
+pub fn read_cached(job: &Job, index: u64) -> Result<sim::Trajectory, String> {
+    let path = trajectory_path(&job.dir, index);
+    let want = TrajectoryId { index, seed: trajectory_seed(job.base_seed, job.alpha, index) };
+    match read_trajectory(&path) {
+        Err(e) => Err(e.to_string()),
+        Ok((_, id, _)) if id != want => Err(format!(
+            "{}: holds trajectory {} (seed {}), not {} (seed {})",
+            path.display(),
+            id.index,
+            id.seed,
+            want.index,
+            want.seed
+        )),
+        Ok((t, _, _)) => Ok(t),
+    }
 }
 
 /// Renames `file` to `<name>.corrupt-<stamp>` beside it; a file already gone (moved by another

@@ -56,6 +56,18 @@ pub struct InitialStress {
 }
 
 impl InitialStress {
+    /// Checks that the tensor is a covariance: 0 < P_yy/(nT) < 2 (so P_xx/(nT) = 2 - P_yy/(nT) > 0)
+    /// and xy^2 < xx yy (positive definite).
+    pub fn validate(&self) -> Result<(), SimError> {
+        if !(self.yy > 0.0 && self.yy < 2.0) {
+            return Err(bad("initial_stress.yy", self.yy, "a number in (0, 2): P_yy/(nT), with P_xx/(nT) = 2 - P_yy/(nT) > 0"));
+        }
+        if !(self.xy.is_finite() && self.xy * self.xy < (2.0 - self.yy) * self.yy) {
+            return Err(bad("initial_stress.xy", self.xy, "|P_xy| < sqrt(P_xx P_yy): a positive definite tensor"));
+        }
+        Ok(())
+    }
+
     /// The velocity covariance <V_i V_j> / T as [xx, xy, yy].
     pub fn covariance(&self) -> [f64; 3] {
         [2.0 - self.yy, self.xy, self.yy]
@@ -96,16 +108,7 @@ impl SystemParams {
         if !(self.initial_temperature.is_finite() && self.initial_temperature > 0.0) {
             return Err(bad("initial_temperature", self.initial_temperature, "a finite number > 0"));
         }
-        if let Some(st) = self.initial_stress {
-            if !(st.yy > 0.0 && st.yy < 2.0) {
-                return Err(bad("initial_stress.yy", st.yy, "a number in (0, 2): P_yy/(nT), with P_xx/(nT) = 2 - P_yy/(nT) > 0"));
-            }
-            // positive definite: xy^2 < xx yy
-            if !(st.xy.is_finite() && st.xy * st.xy < (2.0 - st.yy) * st.yy) {
-                return Err(bad("initial_stress.xy", st.xy, "|P_xy| < sqrt(P_xx P_yy): a positive definite tensor"));
-            }
-        }
-        Ok(())
+        self.initial_stress.map_or(Ok(()), |st| st.validate())
     }
 }
 
